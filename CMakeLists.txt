@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.25)
+project(graspsim VERSION 0.1.0 LANGUAGES C CXX)
+
+# c++20 everywhere, no extensions
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
+endif()
+
+# warnings on for our own targets; errors in CI (CI=true) or on request
+option(GRASPSIM_WERROR "treat warnings as errors" OFF)
+if(DEFINED ENV{CI})
+  set(GRASPSIM_WERROR ON)
+endif()
+set(GRASPSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+# gcc 12 reports -Wrestrict inside libstdc++'s std::string operator+ at -O2 (gcc bug 105651)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND GRASPSIM_WARNINGS -Wno-restrict)
+endif()
+if(GRASPSIM_WERROR)
+  list(APPEND GRASPSIM_WARNINGS -Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+# bullet in double precision only (REFERENCE.md §6: never mix builds)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_package(PNG REQUIRED)
+
+# where the executable finds models/ and lua/ when run from the build tree
+set(GRASPSIM_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# helper: a module library from include/ and src/
+function(graspsim_module name dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${dir}/src/*.cpp" "${dir}/src/*.c")
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC "${dir}/include" PRIVATE "${dir}/src")
+  target_compile_options(${name} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${GRASPSIM_WARNINGS}>)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# planner: algorithms, free of bullet and lua
+graspsim_module(graspsim_planner planner)
+target_link_libraries(graspsim_planner
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::IPOPT PkgConfig::QHULL)
+target_include_directories(graspsim_planner PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_compile_definitions(graspsim_planner PUBLIC
+  GRASPSIM_DEFAULT_DATA_DIR="${GRASPSIM_SOURCE_DIR}")
+
+# engine: bullet world, rendering
+graspsim_module(graspsim_engine engine)
+target_link_libraries(graspsim_engine
+  PUBLIC graspsim_planner PkgConfig::BULLET
+  PRIVATE PkgConfig::OSMESA PNG::PNG)
+
+# lua: the embedded host and bindings
+graspsim_module(graspsim_lua lua)
+target_link_libraries(graspsim_lua PUBLIC graspsim_engine PkgConfig::LUA)
+
+# the executable, left at build/graspsim
+add_executable(graspsim app/main.cpp)
+target_link_libraries(graspsim PRIVATE graspsim_lua)
+target_compile_options(graspsim PRIVATE ${GRASPSIM_WARNINGS})
+set_target_properties(graspsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

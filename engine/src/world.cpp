@@ -1,0 +1,434 @@
+#include <graspsim/engine/world.h>
+#include <graspsim/planner/error.h>
+#include <graspsim/planner/mesh_properties.h>
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace gs {
+namespace {
+
+btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform bt(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  btMatrix3x3 m(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+  return btTransform(m, bt(Eigen::Vector3d(X.translation())));
+}
+
+Eigen::Isometry3d eig(const btTransform& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& m = T.getBasis();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = m[r][c];
+  X.translation() = eig(T.getOrigin());
+  return X;
+}
+
+btQuaternion bt_quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return btQuaternion(q.x(), q.y(), q.z(), q.w());
+}
+
+// the constant part Tz(d) Tx(a) Rx(alpha) of a DH transform
+Eigen::Isometry3d world_dh_constant(const DhParams& dh) {
+  DhParams c = dh;
+  c.theta0 = 0.0;
+  return dh_transform(c, 0.0);
+}
+
+// mass properties of one link's geometry in its Bullet frame (rotated joint frame)
+struct WorldLinkMass {
+  double volume = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::AlignedBox3d box;
+};
+
+double world_prism_volume(const HandConvex& c) {
+  double v = 0.0;
+  for (const auto& t : c.triangles)
+    v += c.points_L[t[0]].dot(c.points_L[t[1]].cross(c.points_L[t[2]])) / 6.0;
+  return std::abs(v);
+}
+
+}  // namespace
+
+struct World::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+};
+
+struct World::HandBody {
+  HandModel model;
+  HandBodyOptions options;
+  std::unique_ptr<btMultiBody> mb;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  // per link: COM in the Bullet link frame and the DH constant part, to recover DH frames
+  std::vector<Eigen::Vector3d> com_B;
+  std::vector<Eigen::Isometry3d> C;
+};
+
+struct World::ObjectBody {
+  TriangleMesh mesh;
+  ObjectOptions options;
+  Eigen::Vector3d com_O = Eigen::Vector3d::Zero();  // body frame origin in the mesh frame
+  std::vector<btScalar> vertex_data;
+  std::vector<int> index_data;
+  std::unique_ptr<btTriangleIndexVertexArray> mesh_interface;
+  std::unique_ptr<btCollisionShape> shape;
+  std::unique_ptr<btDefaultMotionState> motion;
+  std::unique_ptr<btRigidBody> body;
+};
+
+World::World(const WorldOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
+  if (!(options.time_step > 0.0) || !std::isfinite(options.time_step))
+    throw InputError("world time_step " + std::to_string(options.time_step) + " s must be positive");
+  if (options.solver_iterations < 1)
+    throw InputError("world solver_iterations " + std::to_string(options.solver_iterations) + " must be >= 1");
+  if (!options.gravity_W.allFinite()) throw InputError("world gravity is not finite");
+  dynamics_ = std::make_unique<btMultiBodyDynamicsWorld>(&impl_->dispatcher, &impl_->broadphase,
+                                                         &impl_->solver, &impl_->config);
+  dynamics_->setGravity(bt(options.gravity_W));
+  dynamics_->getSolverInfo().m_numIterations = options.solver_iterations;
+}
+
+World::~World() {
+  // remove in reverse order of creation before the bullet world goes away
+  for (auto& o : objects_) dynamics_->removeRigidBody(o->body.get());
+  for (auto& h : hands_) {
+    for (auto& c : h->limits) dynamics_->removeMultiBodyConstraint(c.get());
+    for (auto& c : h->colliders) dynamics_->removeCollisionObject(c.get());
+    dynamics_->removeMultiBody(h->mb.get());
+  }
+}
+
+World::HandBody& World::hand(int id) const {
+  if (id < 0 || id >= static_cast<int>(hands_.size()))
+    throw InputError("hand id " + std::to_string(id) + " does not exist (world has " +
+                     std::to_string(hands_.size()) + " hands)");
+  return *hands_[id];
+}
+
+World::ObjectBody& World::object(int id) const {
+  if (id < 0 || id >= static_cast<int>(objects_.size()))
+    throw InputError("object id " + std::to_string(id) + " does not exist (world has " +
+                     std::to_string(objects_.size()) + " objects)");
+  return *objects_[id];
+}
+
+const HandModel& World::hand_model(int id) const { return hand(id).model; }
+btMultiBody* World::bullet_hand(int id) { return hand(id).mb.get(); }
+btRigidBody* World::bullet_object(int id) { return object(id).body.get(); }
+
+int World::add_hand(const HandModel& model, const Eigen::Isometry3d& X_WH,
+                    const HandBodyOptions& options) {
+  if (!X_WH.matrix().allFinite()) throw InputError("hand pose is not finite");
+  if (!(options.density > 0.0)) throw InputError("hand density must be positive");
+  auto h = std::make_unique<HandBody>();
+  h->model = model;
+  h->options = options;
+  const int n = model.num_joints();
+  const KinematicTree& tree = h->model.tree;
+
+  // geometry of each link expressed in its bullet frame B_i = J_i Rz(theta0 + s q); the
+  // DH link frame is L_i = B_i C_i, so a point p_L sits at C_i p_L in B_i
+  h->C.resize(n);
+  for (int i = 0; i < n; ++i) h->C[i] = world_dh_constant(tree.joints[i].dh);
+  auto to_B = [&](int link, const Eigen::Vector3d& p_L) -> Eigen::Vector3d {
+    return link < 0 ? p_L : Eigen::Vector3d(h->C[link] * p_L);
+  };
+  std::vector<WorldLinkMass> mass(n + 1);  // index link + 1 (0 = palm)
+  for (const HandCapsule& c : model.capsules) {
+    const Eigen::Vector3d a = to_B(c.link, c.p0_L), b = to_B(c.link, c.p1_L);
+    const double len = (b - a).norm();
+    const double v = std::numbers::pi * c.radius * c.radius * (len + 4.0 * c.radius / 3.0);
+    WorldLinkMass& m = mass[c.link + 1];
+    m.com = (m.com * m.volume + 0.5 * (a + b) * v) / (m.volume + v);
+    m.volume += v;
+    m.box.extend(a - Eigen::Vector3d::Constant(c.radius));
+    m.box.extend(b + Eigen::Vector3d::Constant(c.radius));
+    m.box.extend(a + Eigen::Vector3d::Constant(c.radius));
+    m.box.extend(b - Eigen::Vector3d::Constant(c.radius));
+  }
+  for (const HandConvex& c : model.convexes) {
+    const double v = world_prism_volume(c);
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& p : c.points_L) {
+      centroid += to_B(c.link, p);
+      mass[c.link + 1].box.extend(to_B(c.link, p));
+    }
+    centroid /= static_cast<double>(c.points_L.size());
+    WorldLinkMass& m = mass[c.link + 1];
+    m.com = (m.com * m.volume + centroid * v) / (m.volume + v);
+    m.volume += v;
+  }
+  auto link_mass = [&](int link, double* kg, btVector3* inertia) {
+    const WorldLinkMass& m = mass[link + 1];
+    // links without geometry (the zero-length links of 2-DOF joints) get a small mass
+    *kg = std::max(1e-3, options.density * m.volume);
+    const Eigen::Vector3d e = m.box.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Constant(0.005))
+                                              : Eigen::Vector3d(m.box.sizes());
+    // inertia of the bounding box about the centre: an upper bound, adequate for posture holds
+    *inertia = btVector3(*kg / 12.0 * (e.y() * e.y() + e.z() * e.z()),
+                         *kg / 12.0 * (e.x() * e.x() + e.z() * e.z()),
+                         *kg / 12.0 * (e.x() * e.x() + e.y() * e.y()));
+  };
+  h->com_B.resize(n);
+  for (int i = 0; i < n; ++i) h->com_B[i] = mass[i + 1].com;
+
+  // the multibody: fixed base (the palm, frame H at its centre of mass frame), one revolute
+  // link per DOF
+  double base_kg;
+  btVector3 base_inertia;
+  link_mass(-1, &base_kg, &base_inertia);
+  h->mb = std::make_unique<btMultiBody>(n, base_kg, base_inertia, /*fixedBase=*/true,
+                                        /*canSleep=*/false);
+  h->mb->setBaseWorldTransform(bt(X_WH));
+  for (int i = 0; i < n; ++i) {
+    const KinematicJoint& j = tree.joints[i];
+    const int p = j.parent;
+    // K: the joint frame J_i in the parent's bullet frame (before the parent's COM shift)
+    const Eigen::Isometry3d K = p < 0 ? j.X_PJ : Eigen::Isometry3d(h->C[p] * j.X_PJ);
+    const Eigen::Matrix3d R_PB =
+        K.linear() * Eigen::AngleAxisd(j.dh.theta0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d parent_com = p < 0 ? Eigen::Vector3d::Zero() : h->com_B[p];
+    double kg;
+    btVector3 inertia;
+    link_mass(i, &kg, &inertia);
+    h->mb->setupRevolute(i, kg, inertia, p, bt_quat(R_PB.transpose()),
+                         btVector3(0, 0, j.sign), bt(Eigen::Vector3d(K.translation() - parent_com)),
+                         bt(h->com_B[i]), /*disableParentCollision=*/true);
+  }
+  h->mb->finalizeMultiDof();
+  h->mb->setHasSelfCollision(options.self_collision);
+  dynamics_->addMultiBody(h->mb.get());
+
+  // colliders: a compound per link of capsules and convex prisms, relative to the COM
+  for (int link = -1; link < n; ++link) {
+    const Eigen::Vector3d com = link < 0 ? Eigen::Vector3d::Zero() : h->com_B[link];
+    auto compound = std::make_unique<btCompoundShape>();
+    for (const HandCapsule& c : model.capsules) {
+      if (c.link != link) continue;
+      const Eigen::Vector3d a = to_B(link, c.p0_L) - com, b = to_B(link, c.p1_L) - com;
+      const double len = (b - a).norm();
+      std::unique_ptr<btCollisionShape> s;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = 0.5 * (a + b);
+      if (len < 1e-9) {
+        s = std::make_unique<btSphereShape>(c.radius);
+      } else {
+        s = std::make_unique<btCapsuleShapeX>(c.radius, len);
+        X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), (b - a) / len)
+                         .toRotationMatrix();
+      }
+      compound->addChildShape(bt(X), s.get());
+      h->shapes.push_back(std::move(s));
+    }
+    for (const HandConvex& c : model.convexes) {
+      if (c.link != link) continue;
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const auto& p : c.points_L) hull->addPoint(bt(Eigen::Vector3d(to_B(link, p) - com)), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(0.0005);  // bullet's default 4 cm margin would swell the palm
+      compound->addChildShape(btTransform::getIdentity(), hull.get());
+      h->shapes.push_back(std::move(hull));
+    }
+    if (compound->getNumChildShapes() == 0) continue;
+    auto col = std::make_unique<btMultiBodyLinkCollider>(h->mb.get(), link);
+    col->setCollisionShape(compound.get());
+    col->setFriction(options.friction);
+    h->shapes.push_back(std::move(compound));
+    dynamics_->addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
+                                  btBroadphaseProxy::AllFilter);
+    if (link < 0) h->mb->setBaseCollider(col.get());
+    else h->mb->getLink(link).m_collider = col.get();
+    h->colliders.push_back(std::move(col));
+  }
+
+  // joint limits of Table 2.1
+  for (int i = 0; i < n; ++i) {
+    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(h->mb.get(), i, tree.joints[i].lower,
+                                                               tree.joints[i].upper);
+    dynamics_->addMultiBodyConstraint(c.get());
+    h->limits.push_back(std::move(c));
+  }
+
+  hands_.push_back(std::move(h));
+  const int id = static_cast<int>(hands_.size()) - 1;
+  set_hand_posture(id, model.neutral());
+  return id;
+}
+
+namespace {
+// bullet keeps collider transforms stale until told: update them after any kinematic change
+// (REFERENCE.md s6: colliders otherwise start at the origin and explode the object)
+void world_sync_colliders(btMultiBody* mb) {
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  mb->forwardKinematics(scratch_q, scratch_m);
+  mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+}
+}  // namespace
+
+void World::set_hand_posture(int id, const Eigen::VectorXd& q) {
+  HandBody& h = hand(id);
+  const int n = h.model.num_joints();
+  if (q.size() != n)
+    throw InputError("hand posture has " + std::to_string(q.size()) + " angles, the hand has " +
+                     std::to_string(n) + " joints");
+  for (int i = 0; i < n; ++i) {
+    const KinematicJoint& j = h.model.tree.joints[i];
+    if (!std::isfinite(q[i]) || q[i] < j.lower - 1e-9 || q[i] > j.upper + 1e-9) {
+      std::ostringstream os;
+      const double deg = 180.0 / std::numbers::pi;
+      os << "joint " << j.name << " (" << h.model.labels[i] << ") = " << q[i] * deg
+         << " deg is outside its limits [" << j.lower * deg << ", " << j.upper * deg << "] deg";
+      throw InputError(os.str());
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    h.mb->setJointPos(i, q[i]);
+    h.mb->setJointVel(i, 0.0);
+  }
+  world_sync_colliders(h.mb.get());
+}
+
+Eigen::VectorXd World::hand_posture(int id) const {
+  const HandBody& h = hand(id);
+  Eigen::VectorXd q(h.model.num_joints());
+  for (int i = 0; i < q.size(); ++i) q[i] = h.mb->getJointPos(i);
+  return q;
+}
+
+void World::set_hand_pose(int id, const Eigen::Isometry3d& X_WH) {
+  if (!X_WH.matrix().allFinite()) throw InputError("hand pose is not finite");
+  HandBody& h = hand(id);
+  h.mb->setBaseWorldTransform(bt(X_WH));
+  h.mb->setBaseVel(btVector3(0, 0, 0));
+  h.mb->setBaseOmega(btVector3(0, 0, 0));
+  world_sync_colliders(h.mb.get());
+}
+
+Eigen::Isometry3d World::hand_pose(int id) const { return eig(hand(id).mb->getBaseWorldTransform()); }
+
+Eigen::Isometry3d World::hand_link_pose(int id, int link) const {
+  const HandBody& h = hand(id);
+  if (link < 0) return hand_pose(id);
+  if (link >= h.model.num_joints()) throw InputError("hand link " + std::to_string(link) + " does not exist");
+  // the link's COM frame from bullet, shifted back to the pivot, times the DH constant part
+  Eigen::Isometry3d X_WBcom = eig(h.mb->getLink(link).m_cachedWorldTransform);
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = -h.com_B[link];
+  return X_WBcom * shift * h.C[link];
+}
+
+int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
+  if (mesh.vertices.empty() || mesh.triangles.empty())
+    throw InputError("object mesh '" + mesh.name + "' is empty");
+  if (!options.X_WO.matrix().allFinite()) throw InputError("object pose is not finite");
+  if (options.dynamic && !(options.mass > 0.0 && std::isfinite(options.mass)))
+    throw InputError("object mass " + std::to_string(options.mass) + " kg must be positive");
+  auto o = std::make_unique<ObjectBody>();
+  o->mesh = mesh;
+  o->options = options;
+  double kg = 0.0;
+  btVector3 inertia(0, 0, 0);
+  if (options.dynamic) {
+    // body frame at the centre of mass, convex hull collider around it
+    const MeshProperties props = mesh_properties(mesh);
+    o->com_O = props.closed ? props.volume_centroid : props.area_centroid;
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& v : mesh.vertices) hull->addPoint(bt(Eigen::Vector3d(v - o->com_O)), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(0.0005);
+    kg = options.mass;
+    hull->calculateLocalInertia(kg, inertia);
+    o->shape = std::move(hull);
+  } else {
+    // exact triangle mesh, static only
+    o->vertex_data.reserve(mesh.vertices.size() * 3);
+    for (const auto& v : mesh.vertices) {
+      o->vertex_data.push_back(v.x());
+      o->vertex_data.push_back(v.y());
+      o->vertex_data.push_back(v.z());
+    }
+    for (const auto& t : mesh.triangles) {
+      o->index_data.push_back(t[0]);
+      o->index_data.push_back(t[1]);
+      o->index_data.push_back(t[2]);
+    }
+    o->mesh_interface = std::make_unique<btTriangleIndexVertexArray>(
+        static_cast<int>(mesh.triangles.size()), o->index_data.data(), 3 * static_cast<int>(sizeof(int)),
+        static_cast<int>(mesh.vertices.size()), o->vertex_data.data(), 3 * static_cast<int>(sizeof(btScalar)));
+    o->shape = std::make_unique<btBvhTriangleMeshShape>(o->mesh_interface.get(), true);
+    o->shape->setMargin(0.0005);
+  }
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = o->com_O;
+  o->motion = std::make_unique<btDefaultMotionState>(bt(Eigen::Isometry3d(options.X_WO * shift)));
+  btRigidBody::btRigidBodyConstructionInfo info(kg, o->motion.get(), o->shape.get(), inertia);
+  info.m_friction = options.friction;
+  o->body = std::make_unique<btRigidBody>(info);
+  if (options.dynamic) o->body->setActivationState(DISABLE_DEACTIVATION);
+  dynamics_->addRigidBody(o->body.get());
+  objects_.push_back(std::move(o));
+  return static_cast<int>(objects_.size()) - 1;
+}
+
+const TriangleMesh& World::object_mesh(int id) const { return object(id).mesh; }
+
+void World::set_object_pose(int id, const Eigen::Isometry3d& X_WO) {
+  if (!X_WO.matrix().allFinite()) throw InputError("object pose is not finite");
+  ObjectBody& o = object(id);
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = o.com_O;
+  const btTransform T = bt(Eigen::Isometry3d(X_WO * shift));
+  o.body->setWorldTransform(T);
+  o.motion->setWorldTransform(T);
+  o.body->setLinearVelocity(btVector3(0, 0, 0));
+  o.body->setAngularVelocity(btVector3(0, 0, 0));
+}
+
+Eigen::Isometry3d World::object_pose(int id) const {
+  const ObjectBody& o = object(id);
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = -o.com_O;
+  return eig(o.body->getWorldTransform()) * shift;
+}
+
+void World::step(int n) {
+  for (int i = 0; i < n; ++i) {
+    // fixed steps: maxSubSteps 0 makes bullet take exactly one step of time_step
+    dynamics_->stepSimulation(options_.time_step, 0, options_.time_step);
+    time_ += options_.time_step;
+  }
+}
+
+void World::add_to_scene(const HandSceneOptions& hand_options, Scene* scene) {
+  scene_storage_.clear();
+  for (int i = 0; i < num_hands(); ++i)
+    hand_scene_add(hand(i).model, hand_posture(i), hand_pose(i), hand_options, &scene_storage_, scene);
+  for (int i = 0; i < num_objects(); ++i) {
+    ScenePrimitiveMesh pm;
+    pm.mesh = &objects_[i]->mesh;
+    pm.X_WM = object_pose(i);
+    pm.color = objects_[i]->options.color;
+    scene->meshes.push_back(pm);
+  }
+}
+
+}  // namespace gs

@@ -1,0 +1,30 @@
+# one gtest executable per module; files mirror the sources (foo.cpp -> foo_test.cpp)
+include(GoogleTest)
+foreach(module planner engine lua)
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp")
+  if(srcs)
+    add_executable(${module}_tests ${srcs})
+    target_link_libraries(${module}_tests PRIVATE graspsim_${module} GTest::gtest_main)
+    target_compile_options(${module}_tests PRIVATE ${GRASPSIM_WARNINGS})
+    target_compile_definitions(${module}_tests PRIVATE
+      GRASPSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      GRASPSIM_SHARED_MESHES_DIR="${GRASPSIM_SOURCE_DIR}/../shared/meshes")
+    gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "GRASPSIM_TEST_OUT=${CMAKE_BINARY_DIR}/test_out")
+  endif()
+endforeach()
+
+# scenario scripts in worlds/ run headless as test worlds
+file(GLOB worlds CONFIGURE_DEPENDS "${GRASPSIM_SOURCE_DIR}/worlds/*.lua")
+foreach(w ${worlds})
+  get_filename_component(wname ${w} NAME_WE)
+  add_test(NAME world.${wname}
+    COMMAND graspsim run ${w} --out ${CMAKE_BINARY_DIR}/test_out/worlds/${wname})
+endforeach()
+
+# cli-level tests (exit codes, error messages) as shell scripts
+file(GLOB clitests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh")
+foreach(t ${clitests})
+  get_filename_component(tname ${t} NAME_WE)
+  add_test(NAME cli.${tname} COMMAND bash ${t} $<TARGET_FILE:graspsim> ${CMAKE_BINARY_DIR}/test_out/cli/${tname})
+endforeach()
