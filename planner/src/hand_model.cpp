@@ -202,16 +202,21 @@ HandModel load_hand_model(HandSide side, const HandSize& size) {
 }
 
 HandModel load_hand_model(const std::string& path, HandSide side, const HandSize& size) {
-  // anthropometry sanity: real adult hands are 0.13-0.25 m long
-  auto check_size = [&](double v, const char* what) {
-    if (!std::isfinite(v) || v < 0.08 || v > 0.30) {
+  // anthropometry sanity: adult hands are 0.14-0.23 m long and 0.06-0.11 m broad (ANSUR II
+  // spans 165-210 and 72-96 mm at P5-P95); accept a generous band around that, in metres
+  auto check_size = [&](double v, const char* what, double lo, double hi) {
+    if (!std::isfinite(v) || v < lo || v > hi) {
       std::ostringstream os;
-      os << "hand " << what << " " << v << " m is outside 0.08..0.30 m (give metres, e.g. 0.193)";
+      os << "hand " << what << " " << v << " m is outside " << lo << ".." << hi
+         << " m (give metres, e.g. 0.193 and 0.088)";
       throw InputError(os.str());
     }
   };
-  check_size(size.length, "length");
-  check_size(size.breadth, "breadth");
+  check_size(size.length, "length", 0.10, 0.30);
+  check_size(size.breadth, "breadth", 0.04, 0.15);
+  if (size.length < size.breadth)
+    throw InputError("hand length " + std::to_string(size.length) + " m is shorter than its breadth " +
+                     std::to_string(size.breadth) + " m (swapped?)");
 
   const json doc = hand_read_json(path);
   HandParse ctx{path, size.length, size.breadth};

@@ -111,8 +111,8 @@ HandSize hand_preset(const std::string& path, const std::string& name);
 std::string default_hand_model_path();
 std::string data_dir();
 
-// loads the hand of `side` scaled to `size` (length and breadth in m, each within
-// 0.08..0.30 m). throws InputError naming the file and the problem.
+// loads the hand of `side` scaled to `size` (length 0.10..0.30 m, breadth 0.04..0.15 m).
+// throws InputError naming the file and the problem.
 HandModel load_hand_model(const std::string& path, HandSide side, const HandSize& size);
 HandModel load_hand_model(HandSide side = HandSide::kRight, const HandSize& size = {});
 

@@ -1,0 +1,92 @@
+// The embedded Lua 5.4 host: a Lua state with the standard libraries and the graspsim API, the
+// search for the data directory (lua/, models/), and the command-line entry point.
+//
+// Exit codes of the graspsim executable (and of Host::run_*):
+//   0 ok, 1 script error (runtime or syntax error, error raised by a binding),
+//   2 usage or bad input (unknown command, missing script file, graspsim.usage_error()).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct lua_State;
+
+namespace gs::lua {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitScriptError = 1;
+inline constexpr int kExitUsage = 2;
+
+// the metatable (name) of the error value raised by graspsim.usage_error: a table
+// {message = "..."}; the host prints "graspsim: <message>" without a traceback and exits 2
+inline constexpr const char* kUsageErrorClass = "graspsim.UsageError";
+// registry fields (strings) that the host sets before the bindings are opened
+inline constexpr const char* kRegistryDataDir = "graspsim.data_dir";
+inline constexpr const char* kRegistryExecutable = "graspsim.executable";
+
+// graspsim's version string ("0.1.0")
+const char* version();
+
+// the data directory holding lua/ and models/, in this order:
+//   1. the environment variable GRASPSIM_DATA_DIR when set and non-empty (it must be an
+//      existing directory: throws gs::InputError naming it otherwise);
+//   2. the compile-time GRASPSIM_DEFAULT_DATA_DIR (the source tree) when it exists;
+//   3. relative to the executable: the parent of the directory holding /proc/self/exe
+//      (build/graspsim -> the source root, <prefix>/bin/graspsim -> <prefix>), or
+//      <prefix>/share/graspsim when that holds lua/.
+// throws gs::InputError when none is found.
+std::string find_data_dir();
+
+// the absolute path of the running executable (/proc/self/exe), empty if unknown
+std::string executable_path();
+
+// a subcommand: lua/commands/<name>.lua, summary from its `-- summary: ...` line
+struct CommandInfo {
+  std::string name;
+  std::string summary;  // empty when the file has no summary line
+  std::string path;
+};
+// the commands under <data_dir>/lua/commands, sorted by name (names are [A-Za-z0-9_-]+)
+std::vector<CommandInfo> list_commands(const std::string& data_dir);
+
+// one Lua state with all standard libraries, the global table `graspsim` (every binding of
+// bindings.h opened), graspsim.data_dir / graspsim.executable set and package.path extended with
+// <data_dir>/lua/?.lua;<data_dir>/lua/?/init.lua. not copyable; closes the state on destruction.
+class Host {
+ public:
+  explicit Host(std::string data_dir, std::string executable = executable_path());
+  ~Host();
+  Host(const Host&) = delete;
+  Host& operator=(const Host&) = delete;
+
+  lua_State* state() const { return L_; }
+  const std::string& data_dir() const { return data_dir_; }
+
+  // runs the script file `path` ("-" reads standard input). the script gets the global table
+  // arg (arg[0] = path, arg[1..n] = args, arg[-k..-1] = pre_args, e.g. the executable and
+  // "run") and args as `...`. returns an exit code: 0 when the script ends (or the integer its
+  // main chunk returns, if it returns one), 1 on a script error, 2 when the file cannot be read
+  // or the script called graspsim.usage_error. on failure *report (if not null) receives the
+  // text to print: "file:line: message" and, for script errors, a stack traceback.
+  int run_file(const std::string& path, const std::vector<std::string>& args,
+               std::string* report, const std::vector<std::string>& pre_args = {});
+
+  // runs Lua source `code` as chunk `chunkname` (shown in messages, e.g. "test.lua"), like
+  // run_file (arg[0] = chunkname).
+  int run_string(std::string_view code, const std::string& chunkname,
+                 const std::vector<std::string>& args, std::string* report);
+
+ private:
+  int run_loaded(int load_status, const std::string& name, const std::vector<std::string>& args,
+                 const std::vector<std::string>& pre_args, std::string* report);
+
+  lua_State* L_ = nullptr;
+  std::string data_dir_;
+};
+
+// the whole command line: `graspsim run SCRIPT [args]`, `graspsim <command> [args]`,
+// `graspsim help [command]`, `graspsim --version`. prints to stdout/stderr, returns the exit code.
+int run_cli(int argc, char** argv);
+
+}  // namespace gs::lua

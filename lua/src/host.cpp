@@ -1,0 +1,334 @@
+// The embedded Lua host: state setup, script running with tracebacks, the command line.
+#include <graspsim/lua/host.h>
+
+#include <graspsim/lua/bindings.h>
+#include <graspsim/lua/lua_util.h>
+#include <graspsim/planner/error.h>
+
+#include <lua.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gs::lua {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool valid_command_name(const std::string& name) {
+  if (name.empty()) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '-';
+  });
+}
+
+// the text after "-- summary:" in the leading comment block of a command file ("" if none)
+std::string read_summary(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  constexpr std::string_view kTag = "-- summary:";
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    if (n == 0 && line.rfind("#!", 0) == 0) continue;
+    if (line.rfind("--", 0) != 0) break;
+    if (line.rfind(kTag, 0) == 0) {
+      std::string s = line.substr(kTag.size());
+      auto b = s.find_first_not_of(" \t");
+      auto e = s.find_last_not_of(" \t\r");
+      return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+    }
+  }
+  return "";
+}
+
+// true when the value at idx is an error raised by graspsim.usage_error
+bool is_usage_error(lua_State* L, int idx) {
+  if (lua_type(L, idx) != LUA_TTABLE || !lua_getmetatable(L, idx)) return false;
+  luaL_getmetatable(L, kUsageErrorClass);
+  bool same = lua_rawequal(L, -1, -2) != 0;
+  lua_pop(L, 2);
+  return same;
+}
+
+// message handler of lua_pcall: appends a stack traceback to the error message (usage errors
+// pass unchanged; non-string error values are described)
+int message_handler(lua_State* L) {
+  if (is_usage_error(L, 1)) return 1;
+  const char* msg = lua_tostring(L, 1);
+  if (msg == nullptr) {
+    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) {
+      msg = lua_tostring(L, -1);
+    } else {
+      msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+    }
+  }
+  luaL_traceback(L, L, msg, 1);
+  return 1;
+}
+
+int open_bindings(lua_State* L) {
+  open_all(L);
+  return 0;
+}
+
+// the command list as printed when a command is unknown (help.lua prints its own)
+std::string command_list_text(const std::string& data_dir) {
+  std::vector<CommandInfo> cmds = list_commands(data_dir);
+  std::size_t width = 3;  // "run"
+  for (const auto& c : cmds) width = std::max(width, c.name.size());
+  auto row = [&](const std::string& name, const std::string& summary) {
+    return "  " + name + std::string(width - name.size() + 3, ' ') + summary + "\n";
+  };
+  std::string out = "commands:\n";
+  out += row("run", "run a Lua script with the graspsim API: graspsim run SCRIPT.lua [args...]");
+  for (const auto& c : cmds) {
+    if (c.name != "run") out += row(c.name, c.summary);
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* version() {
+#ifdef GRASPSIM_VERSION
+  return GRASPSIM_VERSION;
+#else
+  return "0.1.0";  // keep in step with project(VERSION) in CMakeLists.txt
+#endif
+}
+
+std::string executable_path() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.string();
+}
+
+std::string find_data_dir() {
+  const char* env = std::getenv("GRASPSIM_DATA_DIR");
+  if (env != nullptr && *env != '\0') {
+    std::error_code ec;
+    if (!fs::is_directory(env, ec)) {
+      throw gs::InputError(std::string("GRASPSIM_DATA_DIR='") + env + "' is not a directory");
+    }
+    return env;
+  }
+#ifdef GRASPSIM_DEFAULT_DATA_DIR
+  {
+    std::error_code ec;
+    if (fs::is_directory(fs::path(GRASPSIM_DEFAULT_DATA_DIR) / "lua", ec)) {
+      return GRASPSIM_DEFAULT_DATA_DIR;
+    }
+  }
+#endif
+  std::string exe = executable_path();
+  if (!exe.empty()) {
+    fs::path prefix = fs::path(exe).parent_path().parent_path();
+    for (const fs::path& cand : {prefix, prefix / "share" / "graspsim"}) {
+      std::error_code ec;
+      if (fs::is_directory(cand / "lua", ec)) return cand.string();
+    }
+  }
+  throw gs::InputError(
+      "cannot find the graspsim data directory (with lua/ and models/): set GRASPSIM_DATA_DIR");
+}
+
+std::vector<CommandInfo> list_commands(const std::string& data_dir) {
+  std::vector<CommandInfo> out;
+  fs::path dir = fs::path(data_dir) / "lua" / "commands";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    if (p.extension() != ".lua") continue;
+    std::string name = p.stem().string();
+    if (!valid_command_name(name)) continue;
+    out.push_back(CommandInfo{name, read_summary(p), p.string()});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const CommandInfo& a, const CommandInfo& b) { return a.name < b.name; });
+  return out;
+}
+
+Host::Host(std::string data_dir, std::string executable) : data_dir_(std::move(data_dir)) {
+  L_ = luaL_newstate();
+  if (L_ == nullptr) throw std::runtime_error("cannot create a Lua state (out of memory)");
+  luaL_openlibs(L_);
+  lua_pushstring(L_, data_dir_.c_str());
+  lua_setfield(L_, LUA_REGISTRYINDEX, kRegistryDataDir);
+  lua_pushstring(L_, executable.c_str());
+  lua_setfield(L_, LUA_REGISTRYINDEX, kRegistryExecutable);
+
+  // require "graspsim.x" finds <data>/lua/graspsim/x.lua (or .../x/init.lua) first
+  fs::path lua_dir = fs::path(data_dir_) / "lua";
+  std::string prefix =
+      (lua_dir / "?.lua").string() + ";" + (lua_dir / "?" / "init.lua").string() + ";";
+  lua_getglobal(L_, "package");
+  lua_getfield(L_, -1, "path");
+  std::string path = prefix + (lua_type(L_, -1) == LUA_TSTRING ? lua_tostring(L_, -1) : "");
+  lua_pop(L_, 1);
+  lua_pushstring(L_, path.c_str());
+  lua_setfield(L_, -2, "path");
+  lua_pop(L_, 1);
+
+  push_graspsim_table(L_);
+  lua_pop(L_, 1);
+  lua_pushcfunction(L_, open_bindings);
+  if (lua_pcall(L_, 0, 0, 0) != LUA_OK) {
+    std::string msg = lua_tostring(L_, -1) != nullptr ? lua_tostring(L_, -1) : "?";
+    lua_close(L_);
+    L_ = nullptr;
+    throw std::runtime_error("opening the Lua bindings failed: " + msg);
+  }
+}
+
+Host::~Host() {
+  if (L_ != nullptr) lua_close(L_);
+}
+
+int Host::run_file(const std::string& path, const std::vector<std::string>& args,
+                   std::string* report, const std::vector<std::string>& pre_args) {
+  lua_settop(L_, 0);
+  lua_pushcfunction(L_, message_handler);
+  int status = path == "-" ? luaL_loadfilex(L_, nullptr, nullptr)
+                           : luaL_loadfilex(L_, path.c_str(), nullptr);
+  return run_loaded(status, path, args, pre_args, report);
+}
+
+int Host::run_string(std::string_view code, const std::string& chunkname,
+                     const std::vector<std::string>& args, std::string* report) {
+  lua_settop(L_, 0);
+  lua_pushcfunction(L_, message_handler);
+  std::string name = "@" + chunkname;
+  int status = luaL_loadbufferx(L_, code.data(), code.size(), name.c_str(), nullptr);
+  return run_loaded(status, chunkname, args, {}, report);
+}
+
+int Host::run_loaded(int load_status, const std::string& name,
+                     const std::vector<std::string>& args,
+                     const std::vector<std::string>& pre_args, std::string* report) {
+  // stack: 1 message handler, 2 the chunk or the load error
+  constexpr int kHandler = 1;
+  auto top_text = [&]() -> std::string {
+    const char* s = lua_tostring(L_, -1);
+    return s != nullptr ? s : "(error object is not a string)";
+  };
+  std::string text;
+  int code = kExitOk;
+  if (load_status == LUA_ERRFILE) {
+    // the script cannot be read: bad input, not a script error
+    text = "graspsim: " + top_text();
+    code = kExitUsage;
+  } else if (load_status != LUA_OK) {
+    // syntax error: "file:line: message near 'x'"
+    text = top_text();
+    code = kExitScriptError;
+  } else {
+    // the global arg table, as the standalone interpreter builds it
+    auto npre = static_cast<lua_Integer>(pre_args.size());
+    lua_createtable(L_, static_cast<int>(args.size()), static_cast<int>(npre + 1));
+    for (lua_Integer i = 0; i < npre; ++i) {
+      lua_pushstring(L_, pre_args[static_cast<std::size_t>(i)].c_str());
+      lua_rawseti(L_, -2, i - npre);
+    }
+    lua_pushstring(L_, name.c_str());
+    lua_rawseti(L_, -2, 0);
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      lua_pushstring(L_, args[i].c_str());
+      lua_rawseti(L_, -2, static_cast<lua_Integer>(i + 1));
+    }
+    lua_setglobal(L_, "arg");
+    // and the same arguments as the chunk's `...`
+    if (!lua_checkstack(L_, static_cast<int>(args.size()) + 4)) {
+      lua_settop(L_, 0);
+      if (report != nullptr) *report = "graspsim: too many script arguments";
+      return kExitUsage;
+    }
+    for (const auto& a : args) lua_pushstring(L_, a.c_str());
+    int status = lua_pcall(L_, static_cast<int>(args.size()), LUA_MULTRET, kHandler);
+    if (status == LUA_OK) {
+      // a main chunk may return its exit code
+      if (lua_gettop(L_) > kHandler && lua_isinteger(L_, kHandler + 1)) {
+        code = static_cast<int>(lua_tointeger(L_, kHandler + 1));
+      }
+    } else if (is_usage_error(L_, -1)) {
+      lua_getfield(L_, -1, "message");
+      text = "graspsim: " + top_text();
+      code = kExitUsage;
+    } else {
+      text = top_text();  // "file:line: message" + "\nstack traceback:\n..."
+      code = kExitScriptError;
+    }
+  }
+  lua_settop(L_, 0);
+  if (report != nullptr) *report = text;
+  return code;
+}
+
+int run_cli(int argc, char** argv) {
+  std::string argv0 = argc > 0 && argv[0] != nullptr ? argv[0] : "graspsim";
+  std::vector<std::string> words;
+  for (int i = 1; i < argc; ++i) words.emplace_back(argv[i]);
+
+  if (!words.empty() && (words[0] == "--version" || words[0] == "version")) {
+    std::printf("graspsim %s (%s)\n", version(), LUA_RELEASE);
+    return kExitOk;
+  }
+  std::string command = words.empty() ? "help" : words[0];
+  if (command == "--help" || command == "-h") command = "help";
+  std::vector<std::string> rest;
+  if (words.size() > 1) rest.assign(words.begin() + 1, words.end());
+
+  try {
+    std::string data_dir = find_data_dir();
+    std::string report;
+    int code = kExitOk;
+    if (command == "run") {
+      if (rest.empty()) {
+        std::fprintf(stderr, "graspsim: usage: graspsim run SCRIPT.lua [args...]\n");
+        return kExitUsage;
+      }
+      Host host(data_dir);
+      std::string script = rest[0];
+      std::vector<std::string> args(rest.begin() + 1, rest.end());
+      code = host.run_file(script, args, &report, {argv0, "run"});
+    } else {
+      std::vector<CommandInfo> cmds = list_commands(data_dir);
+      auto it = std::find_if(cmds.begin(), cmds.end(),
+                             [&](const CommandInfo& c) { return c.name == command; });
+      if (it == cmds.end() && command == "help") {
+        // no help.lua in the data dir: a plain list
+        std::printf("usage: graspsim <command> [args...]\n%s", command_list_text(data_dir).c_str());
+        return kExitOk;
+      }
+      if (it == cmds.end()) {
+        std::string msg = "graspsim: unknown command '" + command + "'\n";
+        if (command.size() > 4 && command.substr(command.size() - 4) == ".lua") {
+          msg += "to run a script: graspsim run " + command + "\n";
+        }
+        msg += command_list_text(data_dir) + "see 'graspsim help' for details\n";
+        std::fputs(msg.c_str(), stderr);
+        return kExitUsage;
+      }
+      Host host(data_dir);
+      code = host.run_file(it->path, rest, &report, {argv0});
+    }
+    std::fflush(stdout);
+    if (!report.empty()) std::fprintf(stderr, "%s\n", report.c_str());
+    return code;
+  } catch (const gs::InputError& e) {
+    std::fprintf(stderr, "graspsim: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "graspsim: %s\n", e.what());
+    return kExitScriptError;
+  }
+}
+
+}  // namespace gs::lua

@@ -1,0 +1,191 @@
+// graspsim.world: the Bullet world (graspsim.World objects) with hands and objects, stepping
+// and rendering. Thin wrappers over world.h and world_render.h; ids are 1-based in Lua.
+#include <graspsim/engine/world.h>
+#include <graspsim/engine/world_render.h>
+#include <graspsim/lua/bindings.h>
+#include <graspsim/lua/lua_util.h>
+
+#include <memory>
+
+namespace gs::lua {
+
+const HandModel& check_hand(lua_State* L, int idx);
+std::shared_ptr<const TriangleMesh> check_mesh_shared(lua_State* L, int idx);
+
+namespace {
+
+constexpr const char* kWorldClass = "graspsim.World";
+
+World& world_check(lua_State* L) { return check_object<World>(L, 1, kWorldClass); }
+int world_id(lua_State* L, int idx) { return static_cast<int>(check_integer(L, idx)) - 1; }
+
+Color world_color(lua_State* L, int arg, const char* name, const Color& def) {
+  if (!has_option(L, arg, name)) return def;
+  lua_getfield(L, arg, name);
+  const int top = lua_gettop(L);
+  Eigen::VectorXd c = check_vector(L, top);
+  lua_pop(L, 1);
+  if (c.size() != 3 && c.size() != 4) throw ArgError(arg, std::string("option '") + name + "' must be {r, g, b[, a]}");
+  return Color{static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+               c.size() == 4 ? static_cast<float>(c[3]) : 1.0f};
+}
+
+// graspsim.world.new{time_step = s, solver_iterations = n, gravity = {x, y, z}}
+int l_world_new(lua_State* L) {
+  return guarded(L, [&] {
+    check_options(L, 1, {"time_step", "solver_iterations", "gravity"});
+    WorldOptions o;
+    o.time_step = opt_number(L, 1, "time_step", o.time_step);
+    o.solver_iterations = static_cast<int>(opt_integer(L, 1, "solver_iterations", o.solver_iterations));
+    o.gravity_W = opt_vec3(L, 1, "gravity", o.gravity_W);
+    push_object(L, kWorldClass, std::make_shared<World>(o));
+    return 1;
+  });
+}
+
+// world:add_hand(hand [, {pose = X_WH, friction = mu}]) -> id
+int m_world_add_hand(lua_State* L) {
+  return guarded(L, [&] {
+    World& w = world_check(L);
+    const HandModel& m = check_hand(L, 2);
+    check_options(L, 3, {"pose", "friction"});
+    HandBodyOptions o;
+    o.friction = opt_number(L, 3, "friction", o.friction);
+    lua_pushinteger(L, w.add_hand(m, opt_transform(L, 3, "pose", Eigen::Isometry3d::Identity()), o) + 1);
+    return 1;
+  });
+}
+
+// world:set_posture(id, q) / world:posture(id) -> q
+int m_world_set_posture(lua_State* L) {
+  return guarded(L, [&] {
+    World& w = world_check(L);
+    const int id = world_id(L, 2);
+    w.set_hand_posture(id, check_vector(L, 3, w.hand_model(id).num_joints()));
+    return 0;
+  });
+}
+
+int m_world_posture(lua_State* L) {
+  return guarded(L, [&] {
+    push_vector(L, world_check(L).hand_posture(world_id(L, 2)));
+    return 1;
+  });
+}
+
+int m_world_set_hand_pose(lua_State* L) {
+  return guarded(L, [&] {
+    world_check(L).set_hand_pose(world_id(L, 2), check_transform(L, 3));
+    return 0;
+  });
+}
+
+int m_world_hand_pose(lua_State* L) {
+  return guarded(L, [&] {
+    push_transform(L, world_check(L).hand_pose(world_id(L, 2)));
+    return 1;
+  });
+}
+
+// world:link_pose(hand_id, link) with link 1..25, or 0 for the palm
+int m_world_link_pose(lua_State* L) {
+  return guarded(L, [&] {
+    push_transform(L, world_check(L).hand_link_pose(world_id(L, 2), static_cast<int>(check_integer(L, 3)) - 1));
+    return 1;
+  });
+}
+
+// world:add_object(mesh [, {dynamic, mass, friction, pose, color}]) -> id
+int m_world_add_object(lua_State* L) {
+  return guarded(L, [&] {
+    World& w = world_check(L);
+    const auto mesh = check_mesh_shared(L, 2);
+    check_options(L, 3, {"dynamic", "mass", "friction", "pose", "color"});
+    ObjectOptions o;
+    o.dynamic = opt_boolean(L, 3, "dynamic", o.dynamic);
+    o.mass = opt_number(L, 3, "mass", o.mass);
+    o.friction = opt_number(L, 3, "friction", o.friction);
+    o.X_WO = opt_transform(L, 3, "pose", o.X_WO);
+    o.color = world_color(L, 3, "color", o.color);
+    lua_pushinteger(L, w.add_object(*mesh, o) + 1);
+    return 1;
+  });
+}
+
+int m_world_object_pose(lua_State* L) {
+  return guarded(L, [&] {
+    push_transform(L, world_check(L).object_pose(world_id(L, 2)));
+    return 1;
+  });
+}
+
+int m_world_set_object_pose(lua_State* L) {
+  return guarded(L, [&] {
+    world_check(L).set_object_pose(world_id(L, 2), check_transform(L, 3));
+    return 0;
+  });
+}
+
+// world:step([n]) -> time (s)
+int m_world_step(lua_State* L) {
+  return guarded(L, [&] {
+    World& w = world_check(L);
+    const lua_Integer n = opt_integer(L, 2, 1);
+    if (n < 0) throw ArgError(2, "step count must be >= 0, got " + std::to_string(n));
+    w.step(static_cast<int>(n));
+    lua_pushnumber(L, w.time());
+    return 1;
+  });
+}
+
+// world:render(path, {width, height, fov_deg, view, up, eye, target, sensors, samples, frames})
+// writes a PNG atomically; returns true or nil, message (for an unwritable path)
+int m_world_render(lua_State* L) {
+  return fallible(L, [&] {
+    World& w = world_check(L);
+    const std::string path = check_string(L, 2);
+    check_options(L, 3, {"width", "height", "fov_deg", "view", "up", "eye", "target", "sensors",
+                         "samples", "frames"});
+    WorldRenderOptions o;
+    o.width_px = static_cast<int>(opt_integer(L, 3, "width", o.width_px));
+    o.height_px = static_cast<int>(opt_integer(L, 3, "height", o.height_px));
+    o.fov_y_deg = opt_number(L, 3, "fov_deg", o.fov_y_deg);
+    o.view_W = opt_vec3(L, 3, "view", o.view_W);
+    o.up_W = opt_vec3(L, 3, "up", o.up_W);
+    if (has_option(L, 3, "eye") || has_option(L, 3, "target")) {
+      Camera c;
+      c.eye_W = opt_vec3(L, 3, "eye", c.eye_W);
+      c.target_W = opt_vec3(L, 3, "target", c.target_W);
+      c.up_W = o.up_W;
+      c.fov_y_deg = o.fov_y_deg;
+      c.width_px = o.width_px;
+      c.height_px = o.height_px;
+      o.camera = c;
+    }
+    o.hand.show_sensors = opt_boolean(L, 3, "sensors", false);
+    o.hand.show_samples = opt_boolean(L, 3, "samples", false);
+    o.hand.show_frames = opt_boolean(L, 3, "frames", false);
+    write_png(render_world(w, o), path);
+    lua_pushboolean(L, 1);
+    return 1;
+  });
+}
+
+const luaL_Reg kWorldFuncs[] = {{"new", l_world_new}, {nullptr, nullptr}};
+
+const luaL_Reg kWorldMethods[] = {
+    {"add_hand", m_world_add_hand},         {"set_posture", m_world_set_posture},
+    {"posture", m_world_posture},           {"set_hand_pose", m_world_set_hand_pose},
+    {"hand_pose", m_world_hand_pose},       {"link_pose", m_world_link_pose},
+    {"add_object", m_world_add_object},     {"object_pose", m_world_object_pose},
+    {"set_object_pose", m_world_set_object_pose}, {"step", m_world_step},
+    {"render", m_world_render},             {nullptr, nullptr}};
+
+}  // namespace
+
+void open_world(lua_State* L) {
+  define_class<World>(L, kWorldClass, kWorldMethods);
+  register_module(L, "world", kWorldFuncs);
+}
+
+}  // namespace gs::lua

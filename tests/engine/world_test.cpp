@@ -1,0 +1,128 @@
+#include <graspsim/engine/world.h>
+#include <graspsim/engine/world_render.h>
+#include <graspsim/planner/error.h>
+#include <graspsim/planner/mesh_io.h>
+#include <graspsim/planner/mesh_primitives.h>
+
+#include <gtest/gtest.h>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace gs {
+namespace {
+
+Eigen::Isometry3d world_test_pose() {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -0.5, 1.0).normalized()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(0.1, -0.2, 0.9);
+  return X;
+}
+
+TEST(World, BulletLinkFramesMatchTheModelsForwardKinematics) {
+  const HandModel model = load_hand_model();
+  World world;
+  const Eigen::Isometry3d X_WH = world_test_pose();
+  const int id = world.add_hand(model, X_WH);
+  for (const char* pn : {"neutral", "fist", "pinch"}) {
+    const Eigen::VectorXd q = model.posture(pn);
+    world.set_hand_posture(id, q);
+    KinematicState s;
+    forward_kinematics(model.tree, q, &s);
+    for (int i = 0; i < model.num_joints(); ++i) {
+      const Eigen::Isometry3d expected = X_WH * s.X_BL[i];
+      const Eigen::Isometry3d got = world.hand_link_pose(id, i);
+      EXPECT_LT((got.translation() - expected.translation()).norm(), 1e-9) << pn << " link " << i;
+      EXPECT_LT((got.linear() - expected.linear()).norm(), 1e-9) << pn << " link " << i;
+    }
+    EXPECT_LT((world.hand_posture(id) - q).norm(), 1e-12);
+  }
+  // the multibody has one revolute link per DOF
+  EXPECT_EQ(world.bullet_hand(id)->getNumLinks(), 25);
+  EXPECT_EQ(world.bullet_hand(id)->getLink(7).m_jointType, btMultibodyLink::eRevolute);
+}
+
+TEST(World, HandOnRealMeshBuildsAndStepsWithoutNan) {
+  const MeshLoadResult mug = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_025_mug.obj");
+  const HandModel model = load_hand_model();
+  World world;
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  X_WH.translation() = Eigen::Vector3d(-0.05, 0.0, 0.12);
+  const int hand = world.add_hand(model, X_WH);
+  const int fixed = world.add_object(mug.mesh);  // static, exact triangle mesh
+  ObjectOptions dyn;
+  dyn.dynamic = true;
+  dyn.mass = 0.2;
+  dyn.X_WO.translation() = Eigen::Vector3d(0.0, 0.3, 0.5);
+  const int falling = world.add_object(make_box(Eigen::Vector3d(0.04, 0.04, 0.04)), dyn);
+  world.set_hand_posture(hand, model.posture("fist"));
+  world.step(240);  // one second
+  EXPECT_NEAR(world.time(), 1.0, 1e-9);
+  for (int i = 0; i < model.num_joints(); ++i)
+    EXPECT_TRUE(world.hand_link_pose(hand, i).matrix().allFinite());
+  EXPECT_TRUE(world.hand_posture(hand).allFinite());
+  // the static mug stays put, the box falls under gravity (free fall: 0.5 g t^2 = 4.9 m)
+  EXPECT_LT((world.object_pose(fixed).translation()).norm(), 1e-12);
+  const Eigen::Vector3d p = world.object_pose(falling).translation();
+  ASSERT_TRUE(p.allFinite());
+  EXPECT_NEAR(p.z(), 0.5 - 0.5 * 9.81, 0.05);
+  // the held wrist does not move
+  EXPECT_LT((world.hand_pose(hand).translation() - X_WH.translation()).norm(), 1e-9);
+}
+
+TEST(World, BadInputIsRefusedWithTheValue) {
+  const HandModel model = load_hand_model();
+  World world;
+  const int id = world.add_hand(model, Eigen::Isometry3d::Identity());
+  Eigen::VectorXd q = model.neutral();
+  q[7] = 3.0;  // index PIP far beyond 100 deg
+  try {
+    world.set_hand_posture(id, q);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Q8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("171.8"), std::string::npos) << e.what();
+  }
+  q = model.neutral();
+  q[0] = std::nan("");
+  EXPECT_THROW(world.set_hand_posture(id, q), InputError);
+  EXPECT_THROW(world.set_hand_posture(id, Eigen::VectorXd::Zero(3)), InputError);
+  EXPECT_THROW(world.set_hand_posture(5, model.neutral()), InputError);
+  EXPECT_THROW(world.add_object(TriangleMesh{}), InputError);
+  ObjectOptions o;
+  o.dynamic = true;
+  o.mass = -1.0;
+  EXPECT_THROW(world.add_object(make_box(Eigen::Vector3d(0.1, 0.1, 0.1)), o), InputError);
+  WorldOptions wo;
+  wo.time_step = 0.0;
+  EXPECT_THROW(World{wo}, InputError);
+}
+
+TEST(World, RenderShowsTheHand) {
+  const HandModel model = load_hand_model();
+  World world(WorldOptions{});
+  world.add_hand(model, Eigen::Isometry3d::Identity());
+  WorldRenderOptions o;
+  o.width_px = 200;
+  o.height_px = 200;
+  o.view_W = Eigen::Vector3d(-0.2, -0.1, -1.0);  // looking at the back of the hand
+  o.up_W = Eigen::Vector3d::UnitX();
+  const Image img = render_world(world, o);
+  ASSERT_EQ(img.width, 200);
+  // skin-coloured pixels (red > green > blue, clearly not the grey background) fill a good
+  // part of the frame, and the corners are background
+  int skin = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const auto p = img.pixel(x, y);
+      skin += (p[0] > p[1] + 8 && p[1] > p[2] + 8);
+    }
+  EXPECT_GT(skin, 200 * 200 / 8);
+  const auto corner = img.pixel(0, 0);
+  EXPECT_LT(std::abs(int(corner[0]) - int(corner[2])), 6);
+}
+
+}  // namespace
+}  // namespace gs
