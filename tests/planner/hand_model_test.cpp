@@ -100,8 +100,12 @@ TEST(HandModel, AnthropometryRescalesEverythingAndKeepsProportions) {
   // segment lengths scale with hand length: every DH length ratio is the length ratio
   const double r = large.length / small.length;
   for (int i = 0; i < 25; ++i) {
-    if (a.tree.joints[i].dh.a > 0) EXPECT_NEAR(b.tree.joints[i].dh.a / a.tree.joints[i].dh.a, r, 1e-12);
-    if (a.tree.joints[i].dh.d > 0) EXPECT_NEAR(b.tree.joints[i].dh.d / a.tree.joints[i].dh.d, r, 1e-12);
+    if (a.tree.joints[i].dh.a > 0) {
+      EXPECT_NEAR(b.tree.joints[i].dh.a / a.tree.joints[i].dh.a, r, 1e-12);
+    }
+    if (a.tree.joints[i].dh.d > 0) {
+      EXPECT_NEAR(b.tree.joints[i].dh.d / a.tree.joints[i].dh.d, r, 1e-12);
+    }
   }
   // widths scale with breadth: finger radii and the knuckle spread
   const double rb = large.breadth / small.breadth;
