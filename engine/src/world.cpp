@@ -1,5 +1,7 @@
 #include <graspsim/engine/world.h>
 #include <graspsim/planner/error.h>
+#include <graspsim/planner/mass_properties.h>
+#include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_properties.h>
 
 #include <btBulletDynamicsCommon.h>
@@ -7,11 +9,13 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace gs {
@@ -77,6 +81,7 @@ struct World::HandBody {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
   // per link: COM in the Bullet link frame and the DH constant part, to recover DH frames
   std::vector<Eigen::Vector3d> com_B;
   std::vector<Eigen::Isometry3d> C;
@@ -85,13 +90,17 @@ struct World::HandBody {
 struct World::ObjectBody {
   TriangleMesh mesh;
   ObjectOptions options;
-  Eigen::Vector3d com_O = Eigen::Vector3d::Zero();  // body frame origin in the mesh frame
+  // bullet body frame B in the mesh frame: centre of mass, principal axes when known
+  Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
+  double mass = 0.0;
+  std::vector<std::unique_ptr<btCollisionShape>> pieces;  // children of a compound collider
   std::vector<btScalar> vertex_data;
   std::vector<int> index_data;
   std::unique_ptr<btTriangleIndexVertexArray> mesh_interface;
   std::unique_ptr<btCollisionShape> shape;
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
+  std::unique_ptr<MeshDistance> distance;  // built on first use
 };
 
 World::World(const WorldOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
@@ -110,6 +119,8 @@ World::~World() {
   // remove in reverse order of creation before the bullet world goes away
   for (auto& o : objects_) dynamics_->removeRigidBody(o->body.get());
   for (auto& h : hands_) {
+    for (auto& c : h->motors)
+      if (c) dynamics_->removeMultiBodyConstraint(c.get());
     for (auto& c : h->limits) dynamics_->removeMultiBodyConstraint(c.get());
     for (auto& c : h->colliders) dynamics_->removeCollisionObject(c.get());
     dynamics_->removeMultiBody(h->mb.get());
@@ -340,24 +351,61 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
   if (mesh.vertices.empty() || mesh.triangles.empty())
     throw InputError("object mesh '" + mesh.name + "' is empty");
   if (!options.X_WO.matrix().allFinite()) throw InputError("object pose is not finite");
-  if (options.dynamic && !(options.mass > 0.0 && std::isfinite(options.mass)))
-    throw InputError("object mass " + std::to_string(options.mass) + " kg must be positive");
+  if (options.dynamic && !(options.mass >= 0.0 && std::isfinite(options.mass)))
+    throw InputError("object mass " + std::to_string(options.mass) + " kg must be positive (or 0: from the density)");
   auto o = std::make_unique<ObjectBody>();
   o->mesh = mesh;
   o->options = options;
   double kg = 0.0;
   btVector3 inertia(0, 0, 0);
   if (options.dynamic) {
-    // body frame at the centre of mass, convex hull collider around it
+    // mass and inertia: exact for a closed mesh (divergence theorem), else the explicit mass
+    // with the collider's bounding-box inertia about the area centroid
     const MeshProperties props = mesh_properties(mesh);
-    o->com_O = props.closed ? props.volume_centroid : props.area_centroid;
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (const auto& v : mesh.vertices) hull->addPoint(bt(Eigen::Vector3d(v - o->com_O)), false);
-    hull->recalcLocalAabb();
-    hull->setMargin(0.0005);
-    kg = options.mass;
-    hull->calculateLocalInertia(kg, inertia);
-    o->shape = std::move(hull);
+    if (options.mass == 0.0 && !props.closed)
+      throw InputError("object mesh '" + mesh.name + "' is open (" + std::to_string(props.boundary_edges) +
+                       " boundary edges): its volume, mass and inertia are undefined; give an explicit "
+                       "mass to simulate it as a dynamic body");
+    std::optional<MassProperties> mp;
+    if (props.closed) {
+      mp = mass_properties(mesh, options.density);  // throws for a bad density or inverted mesh
+      if (options.mass > 0.0) mp = scale_to_mass(*mp, options.mass);
+      o->X_OB.linear() = mp->R_OP;
+      o->X_OB.translation() = mp->com_O;
+    } else {
+      o->X_OB.translation() = props.area_centroid;
+    }
+    const Eigen::Isometry3d X_BO = o->X_OB.inverse();
+    auto make_hull = [&](const std::vector<Eigen::Vector3d>& pts) {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const auto& v : pts) hull->addPoint(bt(Eigen::Vector3d(X_BO * v)), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(0.0005);  // bullet's default 4 cm margin would swell small objects
+      return hull;
+    };
+    if (options.convex_pieces_O.empty()) {
+      o->shape = make_hull(mesh.vertices);
+    } else {
+      auto compound = std::make_unique<btCompoundShape>();
+      for (size_t k = 0; k < options.convex_pieces_O.size(); ++k) {
+        const auto& piece = options.convex_pieces_O[k];
+        if (piece.size() < 4)
+          throw InputError("object convex piece " + std::to_string(k) + " has " +
+                           std::to_string(piece.size()) + " points (at least 4 needed)");
+        auto hull = make_hull(piece);
+        compound->addChildShape(btTransform::getIdentity(), hull.get());
+        o->pieces.push_back(std::move(hull));
+      }
+      o->shape = std::move(compound);
+    }
+    if (mp) {
+      kg = mp->mass;
+      inertia = btVector3(mp->principal.x(), mp->principal.y(), mp->principal.z());
+    } else {
+      kg = options.mass;
+      o->shape->calculateLocalInertia(kg, inertia);
+    }
+    o->mass = kg;
   } else {
     // exact triangle mesh, static only
     o->vertex_data.reserve(mesh.vertices.size() * 3);
@@ -377,13 +425,13 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
     o->shape = std::make_unique<btBvhTriangleMeshShape>(o->mesh_interface.get(), true);
     o->shape->setMargin(0.0005);
   }
-  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
-  shift.translation() = o->com_O;
-  o->motion = std::make_unique<btDefaultMotionState>(bt(Eigen::Isometry3d(options.X_WO * shift)));
+  o->motion = std::make_unique<btDefaultMotionState>(bt(Eigen::Isometry3d(options.X_WO * o->X_OB)));
   btRigidBody::btRigidBodyConstructionInfo info(kg, o->motion.get(), o->shape.get(), inertia);
   info.m_friction = options.friction;
   o->body = std::make_unique<btRigidBody>(info);
   if (options.dynamic) o->body->setActivationState(DISABLE_DEACTIVATION);
+  if (options.friction_anchor)
+    o->body->setCollisionFlags(o->body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
   dynamics_->addRigidBody(o->body.get());
   objects_.push_back(std::move(o));
   return static_cast<int>(objects_.size()) - 1;
@@ -391,12 +439,16 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
 
 const TriangleMesh& World::object_mesh(int id) const { return object(id).mesh; }
 
+const MeshDistance& World::object_distance(int id) {
+  ObjectBody& o = object(id);
+  if (!o.distance) o.distance = std::make_unique<MeshDistance>(o.mesh);
+  return *o.distance;
+}
+
 void World::set_object_pose(int id, const Eigen::Isometry3d& X_WO) {
   if (!X_WO.matrix().allFinite()) throw InputError("object pose is not finite");
   ObjectBody& o = object(id);
-  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
-  shift.translation() = o.com_O;
-  const btTransform T = bt(Eigen::Isometry3d(X_WO * shift));
+  const btTransform T = bt(Eigen::Isometry3d(X_WO * o.X_OB));
   o.body->setWorldTransform(T);
   o.motion->setWorldTransform(T);
   o.body->setLinearVelocity(btVector3(0, 0, 0));
@@ -405,10 +457,72 @@ void World::set_object_pose(int id, const Eigen::Isometry3d& X_WO) {
 
 Eigen::Isometry3d World::object_pose(int id) const {
   const ObjectBody& o = object(id);
-  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
-  shift.translation() = -o.com_O;
-  return eig(o.body->getWorldTransform()) * shift;
+  return eig(o.body->getWorldTransform()) * o.X_OB.inverse();
 }
+
+void World::set_gravity(const Eigen::Vector3d& gravity_W) {
+  if (!gravity_W.allFinite()) throw InputError("world gravity is not finite");
+  options_.gravity_W = gravity_W;
+  dynamics_->setGravity(bt(gravity_W));  // also updates every non-static rigid body
+}
+
+void World::set_hand_motors(int id, const Eigen::VectorXd& q_target, const Eigen::VectorXd& max_torque_Nm) {
+  HandBody& h = hand(id);
+  const int n = h.model.num_joints();
+  if (q_target.size() != n || max_torque_Nm.size() != n)
+    throw InputError("hand motors need " + std::to_string(n) + " targets and torques, got " +
+                     std::to_string(q_target.size()) + " and " + std::to_string(max_torque_Nm.size()));
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(q_target[i]) || !(max_torque_Nm[i] >= 0.0) || !std::isfinite(max_torque_Nm[i]))
+      throw InputError("hand motor of joint " + h.model.tree.joints[i].name + ": target " +
+                       std::to_string(q_target[i]) + " rad, max torque " + std::to_string(max_torque_Nm[i]) +
+                       " N m (must be finite, torque >= 0)");
+  // motors are kept per joint and only retargeted when they exist (cheap to call every step)
+  if (h.motors.empty()) h.motors.resize(n);
+  for (int i = 0; i < n; ++i) {
+    auto& m = h.motors[i];
+    if (max_torque_Nm[i] <= 0.0) {
+      if (m) dynamics_->removeMultiBodyConstraint(m.get());
+      m.reset();
+      continue;
+    }
+    if (!m) {
+      m = std::make_unique<btMultiBodyJointMotor>(h.mb.get(), i, 0.0, max_torque_Nm[i] * options_.time_step);
+      dynamics_->addMultiBodyConstraint(m.get());
+    }
+    // kp = kd = 1: the motor asks for the velocity that reaches the target in one step, so it
+    // acts as a stiff position servo whose torque saturates at max_torque
+    m->setPositionTarget(q_target[i], 1.0);
+    m->setVelocityTarget(0.0, 1.0);
+    m->setMaxAppliedImpulse(max_torque_Nm[i] * options_.time_step);
+  }
+}
+
+void World::clear_hand_motors(int id) {
+  HandBody& h = hand(id);
+  for (auto& m : h.motors)
+    if (m) dynamics_->removeMultiBodyConstraint(m.get());
+  h.motors.clear();
+}
+
+void World::apply_object_wrench(int id, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W) {
+  if (!f_W.allFinite() || !tau_W.allFinite()) throw InputError("object wrench is not finite");
+  ObjectBody& o = object(id);
+  o.body->applyCentralForce(bt(f_W));
+  o.body->applyTorque(bt(tau_W));
+}
+
+void World::forget_contacts() {
+  btOverlappingPairCache* cache = dynamics_->getBroadphase()->getOverlappingPairCache();
+  for (auto& o : objects_) {
+    o->body->clearForces();
+    if (o->body->getBroadphaseHandle() != nullptr)
+      cache->cleanProxyFromPairs(o->body->getBroadphaseHandle(), dynamics_->getDispatcher());
+  }
+}
+
+double World::object_mass(int id) const { return object(id).mass; }
+Eigen::Isometry3d World::object_body_frame(int id) const { return object(id).X_OB; }
 
 void World::step(int n) {
   for (int i = 0; i < n; ++i) {

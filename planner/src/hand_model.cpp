@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model_json.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,70 +19,20 @@ using nlohmann::json;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// hand-model parsing context: the file (for messages) and the scale terms
-struct HandParse {
-  std::string path;
-  double hl = 0.0, hb = 0.0;
-};
+// hand-model parsing context: the file (for messages) and the scale terms hl, hb, m (the
+// per-item term "a" is passed at each call)
+using HandParse = model_json::Context;
 
-[[noreturn]] void hand_fail(const HandParse& ctx, const std::string& what) {
-  throw InputError("hand model '" + ctx.path + "': " + what);
+HandParse hand_context(const std::string& path, double hl, double hb) {
+  return HandParse{"hand model", path, {{"hl", hl}, {"hb", hb}, {"m", 1.0}}};
 }
 
-// a length: number (m) or {"hl": c, "hb": c, "m": c, "a": c}
 double hand_length(const HandParse& ctx, const json& v, double a, const std::string& where) {
-  if (v.is_number()) return v.get<double>();
-  if (!v.is_object()) hand_fail(ctx, where + ": a length must be a number or an object, got " + v.dump());
-  double out = 0.0;
-  for (auto it = v.begin(); it != v.end(); ++it) {
-    if (!it.value().is_number())
-      hand_fail(ctx, where + ": term '" + it.key() + "' is not a number: " + it.value().dump());
-    const double c = it.value().get<double>();
-    if (it.key() == "hl") out += c * ctx.hl;
-    else if (it.key() == "hb") out += c * ctx.hb;
-    else if (it.key() == "m") out += c;
-    else if (it.key() == "a") out += c * a;
-    else hand_fail(ctx, where + ": unknown length term '" + it.key() + "'");
-  }
-  return out;
+  return ctx.length(v, where, {{"a", a}});
 }
 
 Eigen::Vector3d hand_point(const HandParse& ctx, const json& v, double a, const std::string& where) {
-  if (!v.is_array() || v.size() != 3) hand_fail(ctx, where + ": expected [x, y, z], got " + v.dump());
-  return {hand_length(ctx, v[0], a, where), hand_length(ctx, v[1], a, where),
-          hand_length(ctx, v[2], a, where)};
-}
-
-const json& hand_member(const HandParse& ctx, const json& obj, const char* key, const std::string& where) {
-  if (!obj.is_object() || !obj.contains(key)) hand_fail(ctx, where + ": missing '" + key + "'");
-  return obj.at(key);
-}
-
-double hand_number(const HandParse& ctx, const json& obj, const char* key, const std::string& where,
-                   double fallback, bool required) {
-  if (!obj.contains(key)) {
-    if (required) hand_fail(ctx, where + ": missing '" + key + "'");
-    return fallback;
-  }
-  if (!obj.at(key).is_number()) hand_fail(ctx, where + ": '" + key + "' is not a number: " + obj.at(key).dump());
-  return obj.at(key).get<double>();
-}
-
-Eigen::Matrix3d hand_rpy(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-json hand_read_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("hand model '" + path + "': cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json doc = json::parse(ss.str(), nullptr, /*allow_exceptions=*/false, /*ignore_comments=*/true);
-  if (doc.is_discarded()) throw InputError("hand model '" + path + "': not valid JSON (with // comments)");
-  return doc;
+  return ctx.point(v, where, {{"a", a}});
 }
 
 // closed outward triangulation of a prism: n bottom points then n top points
@@ -107,7 +59,7 @@ std::vector<Eigen::Vector3i> hand_prism_triangles(const std::vector<Eigen::Vecto
 Finger hand_finger_from_name(const HandParse& ctx, const std::string& s) {
   for (int f = 0; f < kNumFingers; ++f)
     if (s == finger_name(static_cast<Finger>(f))) return static_cast<Finger>(f);
-  hand_fail(ctx, "unknown finger '" + s + "'");
+  ctx.fail("unknown finger '" + s + "'");
 }
 
 }  // namespace
@@ -133,7 +85,7 @@ std::string data_dir() {
 std::string default_hand_model_path() { return data_dir() + "/models/hand.json"; }
 
 std::vector<std::string> hand_preset_names(const std::string& path) {
-  const json doc = hand_read_json(path);
+  const json doc = model_json::read("hand model", path);
   std::vector<std::string> out;
   if (doc.contains("presets"))
     for (auto it = doc["presets"].begin(); it != doc["presets"].end(); ++it) out.push_back(it.key());
@@ -141,8 +93,8 @@ std::vector<std::string> hand_preset_names(const std::string& path) {
 }
 
 HandSize hand_preset(const std::string& path, const std::string& name) {
-  const json doc = hand_read_json(path);
-  HandParse ctx{path};
+  const json doc = model_json::read("hand model", path);
+  const HandParse ctx = hand_context(path, 0.0, 0.0);
   if (!doc.contains("presets") || !doc["presets"].contains(name)) {
     std::string known;
     for (const std::string& n : hand_preset_names(path)) known += (known.empty() ? "" : ", ") + n;
@@ -150,8 +102,8 @@ HandSize hand_preset(const std::string& path, const std::string& name) {
   }
   const json& p = doc["presets"][name];
   HandSize s;
-  s.length = hand_number(ctx, p, "length_mm", "preset " + name, 0, true) * 1e-3;
-  s.breadth = hand_number(ctx, p, "breadth_mm", "preset " + name, 0, true) * 1e-3;
+  s.length = ctx.number(p, "length_mm", "preset " + name, 0, true) * 1e-3;
+  s.breadth = ctx.number(p, "breadth_mm", "preset " + name, 0, true) * 1e-3;
   s.preset = name;
   return s;
 }
@@ -218,10 +170,10 @@ HandModel load_hand_model(const std::string& path, HandSide side, const HandSize
     throw InputError("hand length " + std::to_string(size.length) + " m is shorter than its breadth " +
                      std::to_string(size.breadth) + " m (swapped?)");
 
-  const json doc = hand_read_json(path);
-  HandParse ctx{path, size.length, size.breadth};
+  const json doc = model_json::read("hand model", path);
+  const HandParse ctx = hand_context(path, size.length, size.breadth);
   if (doc.value("format", "") != "graspsim-hand-1")
-    hand_fail(ctx, "format is not 'graspsim-hand-1'");
+    ctx.fail("format is not 'graspsim-hand-1'");
 
   HandModel m;
   m.side = side;
@@ -231,56 +183,56 @@ HandModel load_hand_model(const std::string& path, HandSide side, const HandSize
   // chains: every joint in thesis order; the file names the right hand's joints
   std::map<std::string, int> file_index;   // right-hand name in the file -> joint index
   std::vector<double> joint_a;             // dh.a per joint, for {"a": c} terms
-  for (const json& chain : hand_member(ctx, doc, "chains", "file")) {
-    const std::string fname = hand_member(ctx, chain, "finger", "chain").get<std::string>();
+  for (const json& chain : ctx.member(doc, "chains", "file")) {
+    const std::string fname = ctx.member(chain, "finger", "chain").get<std::string>();
     const Finger finger = hand_finger_from_name(ctx, fname);
     const std::string where = "chain '" + fname + "'";
-    const json& base = hand_member(ctx, chain, "base", where);
+    const json& base = ctx.member(chain, "base", where);
     Eigen::Isometry3d X_HB = Eigen::Isometry3d::Identity();
-    X_HB.translation() = hand_point(ctx, hand_member(ctx, base, "p", where), 0.0, where + " base");
-    const json& rpy = hand_member(ctx, base, "rpy_deg", where);
-    if (!rpy.is_array() || rpy.size() != 3) hand_fail(ctx, where + ": rpy_deg must be 3 numbers");
-    X_HB.linear() = hand_rpy(rpy[0].get<double>() * kDeg, rpy[1].get<double>() * kDeg,
+    X_HB.translation() = hand_point(ctx, ctx.member(base, "p", where), 0.0, where + " base");
+    const json& rpy = ctx.member(base, "rpy_deg", where);
+    if (!rpy.is_array() || rpy.size() != 3) ctx.fail(where + ": rpy_deg must be 3 numbers");
+    X_HB.linear() = model_json::rpy(rpy[0].get<double>() * kDeg, rpy[1].get<double>() * kDeg,
                              rpy[2].get<double>() * kDeg);
     int parent = -1;
-    for (const json& jj : hand_member(ctx, chain, "joints", where)) {
+    for (const json& jj : ctx.member(chain, "joints", where)) {
       KinematicJoint j;
-      j.name = hand_member(ctx, jj, "name", where).get<std::string>();
+      j.name = ctx.member(jj, "name", where).get<std::string>();
       const std::string jw = "joint '" + j.name + "'";
       j.parent = parent;
       j.X_PJ = parent < 0 ? X_HB : Eigen::Isometry3d::Identity();
-      const json& dh = hand_member(ctx, jj, "dh", jw);
-      j.dh.a = hand_length(ctx, hand_member(ctx, dh, "a", jw), 0.0, jw + " a");
-      j.dh.d = hand_length(ctx, hand_member(ctx, dh, "d", jw), 0.0, jw + " d");
-      j.dh.alpha = hand_number(ctx, dh, "alpha_deg", jw, 0, true) * kDeg;
-      j.dh.theta0 = hand_number(ctx, dh, "theta0_deg", jw, 0, true) * kDeg;
-      j.sign = hand_number(ctx, jj, "sign", jw, 1.0, false);
-      j.lower = hand_number(ctx, jj, "min_deg", jw, 0, true) * kDeg;
-      j.upper = hand_number(ctx, jj, "max_deg", jw, 0, true) * kDeg;
-      if (file_index.count(j.name)) hand_fail(ctx, jw + " appears twice");
+      const json& dh = ctx.member(jj, "dh", jw);
+      j.dh.a = hand_length(ctx, ctx.member(dh, "a", jw), 0.0, jw + " a");
+      j.dh.d = hand_length(ctx, ctx.member(dh, "d", jw), 0.0, jw + " d");
+      j.dh.alpha = ctx.number(dh, "alpha_deg", jw, 0, true) * kDeg;
+      j.dh.theta0 = ctx.number(dh, "theta0_deg", jw, 0, true) * kDeg;
+      j.sign = ctx.number(jj, "sign", jw, 1.0, false);
+      j.lower = ctx.number(jj, "min_deg", jw, 0, true) * kDeg;
+      j.upper = ctx.number(jj, "max_deg", jw, 0, true) * kDeg;
+      if (file_index.count(j.name)) ctx.fail(jw + " appears twice");
       const int idx = m.tree.num_joints();
       file_index[j.name] = idx;
       joint_a.push_back(j.dh.a);
-      m.labels.push_back(hand_member(ctx, jj, "label", jw).get<std::string>());
+      m.labels.push_back(ctx.member(jj, "label", jw).get<std::string>());
       m.joint_finger.push_back(finger);
       m.tree.joints.push_back(j);
       parent = idx;
     }
   }
   if (m.tree.num_joints() != 25)
-    hand_fail(ctx, "expected 25 joints (thesis Table 2.1), found " + std::to_string(m.tree.num_joints()));
+    ctx.fail("expected 25 joints (thesis Table 2.1), found " + std::to_string(m.tree.num_joints()));
   for (int i = 0; i < 25; ++i)
     if (m.tree.joints[i].name != "Q" + std::to_string(i + 1))
-      hand_fail(ctx, "joint " + std::to_string(i + 1) + " is named '" + m.tree.joints[i].name +
+      ctx.fail("joint " + std::to_string(i + 1) + " is named '" + m.tree.joints[i].name +
                          "', expected Q" + std::to_string(i + 1) + " (thesis order)");
   m.tree.validate();
 
   // geometry attached to links by file name ("palm" = the hand frame)
   auto link_of = [&](const json& item, const std::string& where) {
-    const std::string ln = hand_member(ctx, item, "link", where).get<std::string>();
+    const std::string ln = ctx.member(item, "link", where).get<std::string>();
     if (ln == "palm") return -1;
     auto it = file_index.find(ln);
-    if (it == file_index.end()) hand_fail(ctx, where + ": unknown link '" + ln + "'");
+    if (it == file_index.end()) ctx.fail(where + ": unknown link '" + ln + "'");
     return it->second;
   };
   auto a_of = [&](int link) { return link < 0 ? 0.0 : joint_a[link]; };
@@ -288,73 +240,73 @@ HandModel load_hand_model(const std::string& path, HandSide side, const HandSize
     return item.value("name", kind + "_" + std::to_string(i));
   };
 
-  const json& caps = hand_member(ctx, doc, "capsules", "file");
+  const json& caps = ctx.member(doc, "capsules", "file");
   for (size_t i = 0; i < caps.size(); ++i) {
     HandCapsule c;
     c.name = name_of(caps[i], "capsule", i);
     const std::string w = "capsule '" + c.name + "'";
     c.link = link_of(caps[i], w);
-    c.p0_L = hand_point(ctx, hand_member(ctx, caps[i], "p0", w), a_of(c.link), w);
-    c.p1_L = hand_point(ctx, hand_member(ctx, caps[i], "p1", w), a_of(c.link), w);
-    c.radius = hand_length(ctx, hand_member(ctx, caps[i], "radius", w), a_of(c.link), w);
-    if (!(c.radius > 0)) hand_fail(ctx, w + ": radius must be positive");
+    c.p0_L = hand_point(ctx, ctx.member(caps[i], "p0", w), a_of(c.link), w);
+    c.p1_L = hand_point(ctx, ctx.member(caps[i], "p1", w), a_of(c.link), w);
+    c.radius = hand_length(ctx, ctx.member(caps[i], "radius", w), a_of(c.link), w);
+    if (!(c.radius > 0)) ctx.fail(w + ": radius must be positive");
     m.capsules.push_back(c);
   }
-  const json& prisms = hand_member(ctx, doc, "prisms", "file");
+  const json& prisms = ctx.member(doc, "prisms", "file");
   for (size_t i = 0; i < prisms.size(); ++i) {
     HandConvex c;
     c.name = name_of(prisms[i], "prism", i);
     const std::string w = "prism '" + c.name + "'";
     c.link = link_of(prisms[i], w);
     const double a = a_of(c.link);
-    const json& z = hand_member(ctx, prisms[i], "z", w);
-    const json& outline = hand_member(ctx, prisms[i], "outline", w);
+    const json& z = ctx.member(prisms[i], "z", w);
+    const json& outline = ctx.member(prisms[i], "outline", w);
     if (!z.is_array() || z.size() != 2 || !outline.is_array() || outline.size() < 3)
-      hand_fail(ctx, w + ": needs 'z' [z0, z1] and an outline of 3 or more [x, y] points");
+      ctx.fail(w + ": needs 'z' [z0, z1] and an outline of 3 or more [x, y] points");
     for (int layer = 0; layer < 2; ++layer) {
       const double zz = hand_length(ctx, z[layer], a, w);
       for (const json& xy : outline) {
-        if (!xy.is_array() || xy.size() != 2) hand_fail(ctx, w + ": outline point " + xy.dump() + " is not [x, y]");
+        if (!xy.is_array() || xy.size() != 2) ctx.fail(w + ": outline point " + xy.dump() + " is not [x, y]");
         c.points_L.emplace_back(hand_length(ctx, xy[0], a, w), hand_length(ctx, xy[1], a, w), zz);
       }
     }
     c.triangles = hand_prism_triangles(c.points_L);
     m.convexes.push_back(c);
   }
-  const json& sensors = hand_member(ctx, doc, "sensors", "file");
+  const json& sensors = ctx.member(doc, "sensors", "file");
   for (size_t i = 0; i < sensors.size(); ++i) {
     HandSensor s;
     s.name = name_of(sensors[i], "sensor", i);
     const std::string w = "sensor '" + s.name + "'";
     s.link = link_of(sensors[i], w);
-    s.p_L = hand_point(ctx, hand_member(ctx, sensors[i], "p", w), a_of(s.link), w);
-    s.radius = hand_length(ctx, hand_member(ctx, sensors[i], "radius", w), a_of(s.link), w);
+    s.p_L = hand_point(ctx, ctx.member(sensors[i], "p", w), a_of(s.link), w);
+    s.radius = hand_length(ctx, ctx.member(sensors[i], "radius", w), a_of(s.link), w);
     m.sensors.push_back(s);
   }
-  const json& samples = hand_member(ctx, doc, "samples", "file");
+  const json& samples = ctx.member(doc, "samples", "file");
   for (size_t i = 0; i < samples.size(); ++i) {
     HandSample s;
     s.name = name_of(samples[i], "sample", i);
     const std::string w = "sample '" + s.name + "'";
     s.link = link_of(samples[i], w);
-    s.p_L = hand_point(ctx, hand_member(ctx, samples[i], "p", w), a_of(s.link), w);
-    s.n_L = hand_point(ctx, hand_member(ctx, samples[i], "n", w), 0.0, w);
-    if (s.n_L.norm() < 1e-9) hand_fail(ctx, w + ": zero normal");
+    s.p_L = hand_point(ctx, ctx.member(samples[i], "p", w), a_of(s.link), w);
+    s.n_L = hand_point(ctx, ctx.member(samples[i], "n", w), 0.0, w);
+    if (s.n_L.norm() < 1e-9) ctx.fail(w + ": zero normal");
     s.n_L.normalize();
     m.samples.push_back(s);
   }
-  const json& tips = hand_member(ctx, doc, "fingertips", "file");
+  const json& tips = ctx.member(doc, "fingertips", "file");
   for (int f = 0; f < kNumFingers; ++f) {
     const std::string fn = finger_name(static_cast<Finger>(f));
-    const json& t = hand_member(ctx, tips, fn.c_str(), "fingertips");
+    const json& t = ctx.member(tips, fn.c_str(), "fingertips");
     m.fingertips[f].link = link_of(t, "fingertip " + fn);
-    m.fingertips[f].p_L = hand_point(ctx, hand_member(ctx, t, "p", fn), a_of(m.fingertips[f].link), "fingertip " + fn);
+    m.fingertips[f].p_L = hand_point(ctx, ctx.member(t, "p", fn), a_of(m.fingertips[f].link), "fingertip " + fn);
   }
 
   // postures in degrees
-  for (const auto& [name, arr] : hand_member(ctx, doc, "postures", "file").items()) {
+  for (const auto& [name, arr] : ctx.member(doc, "postures", "file").items()) {
     if (!arr.is_array() || arr.size() != 25)
-      hand_fail(ctx, "posture '" + name + "' must list 25 angles in degrees");
+      ctx.fail("posture '" + name + "' must list 25 angles in degrees");
     Eigen::VectorXd q(25);
     for (int i = 0; i < 25; ++i) q[i] = arr[i].get<double>() * kDeg;
     if (int bad = m.first_limit_violation(q, 1e-9); bad >= 0) {
@@ -362,11 +314,11 @@ HandModel load_hand_model(const std::string& path, HandSide side, const HandSize
       os << "posture '" << name << "': " << m.tree.joints[bad].name << " = " << q[bad] / kDeg
          << " deg is outside [" << m.tree.joints[bad].lower / kDeg << ", "
          << m.tree.joints[bad].upper / kDeg << "]";
-      hand_fail(ctx, os.str());
+      ctx.fail(os.str());
     }
     m.postures[name] = q;
   }
-  if (!m.postures.count("neutral")) hand_fail(ctx, "no 'neutral' posture");
+  if (!m.postures.count("neutral")) ctx.fail("no 'neutral' posture");
 
   // the left hand: mirror every frame and point through M = diag(1, -1, 1), flip the joint
   // direction so that q keeps its meaning, and renumber Q1..Q25 -> Q26..Q50

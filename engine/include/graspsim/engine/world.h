@@ -18,6 +18,9 @@
 #include <vector>
 
 class btMultiBodyDynamicsWorld;
+namespace gs {
+class MeshDistance;
+}
 class btMultiBody;
 class btRigidBody;
 
@@ -40,8 +43,19 @@ struct HandBodyOptions {
 
 struct ObjectOptions {
   bool dynamic = false;        // static: exact triangle mesh; dynamic: convex hull of the mesh
-  double mass = 0.1;           // kg, dynamic only, > 0
+                               // (or the convex pieces below)
+  // dynamic only: kg. 0 (default): density x the volume of the closed mesh, inertia exact
+  // (mass_properties.h); > 0: this mass (inertia scaled from the closed solid, or from the
+  // collider's bounding box for an open mesh). an open mesh needs an explicit mass.
+  double mass = 0.0;
+  double density = 1000.0;     // kg/m^3 (water), dynamic only, used when mass is 0
   double friction = 0.8;
+  // dynamic only: convex pieces (points in the mesh frame O) whose union is the collider, e.g.
+  // from object_convex_pieces() (grasp_physics.h); empty: the convex hull of the mesh
+  std::vector<std::vector<Eigen::Vector3d>> convex_pieces_O;
+  // CF_HAS_FRICTION_ANCHOR: keeps contact points and their friction anchors between steps
+  // (REFERENCE.md s6: removes the 2.5 mm creep of a pinched box at dt 1/240)
+  bool friction_anchor = true;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   Color color{0.55f, 0.62f, 0.75f, 1.0f};
 };
@@ -78,6 +92,27 @@ class World {
   const TriangleMesh& object_mesh(int object) const;
   void set_object_pose(int object, const Eigen::Isometry3d& X_WO);
   Eigen::Isometry3d object_pose(int object) const;
+  // exact distance queries against the object's mesh in its frame O (built on first use)
+  const MeshDistance& object_distance(int object);
+
+  // gravity for every body from now on (m/s^2, finite)
+  void set_gravity(const Eigen::Vector3d& gravity_W);
+  // position motors (btMultiBodyJointMotor, REFERENCE.md s6: position targets drift 1-3 mm
+  // where velocity targets drift 50 mm) on every joint with max_torque_Nm[i] > 0: each drives
+  // its joint to q_target[i] (rad) and applies at most max_torque_Nm[i] (N m; the impulse
+  // limit is torque x time step). joints with 0 get no motor. replaces earlier motors.
+  void set_hand_motors(int hand, const Eigen::VectorXd& q_target, const Eigen::VectorXd& max_torque_Nm);
+  void clear_hand_motors(int hand);
+  // a force (N, through the centre of mass) and torque (N m) on a dynamic object for the
+  // next step only (bullet clears forces after each step)
+  void apply_object_wrench(int object, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W);
+  // forgets cached contact manifolds (warm-start impulses, friction anchors) of every object,
+  // and zeroes accumulated forces: with set_hand_posture and set_object_pose this resets the
+  // simulation so that a run does not depend on the previous one
+  void forget_contacts();
+  // mass (kg) of an object (0 for static ones), its centre of mass and body axes in frame O
+  double object_mass(int object) const;
+  Eigen::Isometry3d object_body_frame(int object) const;
 
   // advances n steps of options().time_step
   void step(int n = 1);

@@ -3,6 +3,7 @@
 // automatically from a view direction.
 #pragma once
 
+#include <graspsim/engine/contacts.h>
 #include <graspsim/engine/image.h>
 #include <graspsim/engine/render.h>
 #include <graspsim/engine/world.h>
@@ -20,6 +21,12 @@ struct WorldRenderOptions {
   Eigen::Vector3d view_W{-0.4, 1.0, -0.5};
   Eigen::Vector3d up_W{0.0, 0.0, 1.0};
   HandSceneOptions hand;
+  // contact markers: a sphere at each contact point and a line along its normal (into the
+  // object), e.g. the contacts of a closed grasp (grasp_physics.h)
+  std::vector<WorldContact> contacts;
+  double contact_radius = 0.003;       // m
+  double contact_normal_length = 0.02;  // m
+  Color contact_color{0.9f, 0.1f, 0.1f, 1.0f};
 };
 
 // throws InputError for a bad camera or sizes (see render_scene)

@@ -19,6 +19,12 @@ void open_mesh(lua_State* L);
 void open_world(lua_State* L);
 // graspsim.image: contact sheets (lua/src/lua_image.cpp)
 void open_image(lua_State* L);
+// graspsim.physics: closing the hand, the hold test, penetration (lua/src/lua_physics.cpp)
+void open_physics(lua_State* L);
+// graspsim.grasp: grasp database, shape matching, alignment, clustering (lua/src/lua_grasp.cpp)
+void open_grasp(lua_State* L);
+// graspsim.posture: finger and upper-body posture prediction, upper bodies (lua/src/lua_posture.cpp)
+void open_posture(lua_State* L);
 
 // opens every binding. the global table `graspsim` exists when this is called.
 inline void open_all(lua_State* L) {
@@ -27,6 +33,9 @@ inline void open_all(lua_State* L) {
   open_mesh(L);
   open_world(L);
   open_image(L);
+  open_physics(L);
+  open_grasp(L);
+  open_posture(L);
 }
 
 }  // namespace gs::lua

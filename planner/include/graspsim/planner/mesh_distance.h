@@ -27,8 +27,16 @@ class MeshDistance {
   MeshDistance(MeshDistance&&) noexcept;
   MeshDistance& operator=(MeshDistance&&) noexcept;
 
+  // closest point, distance and (closed meshes) the inside flag of p (m, in the mesh frame)
   MeshDistanceResult query(const Eigen::Vector3d& p) const;
+  // true when the mesh has no boundary edge (by vertex index); inside tests need it
   bool closed() const;
+  // unsigned distance only (no inside test, faster). the search stops once the distance is
+  // known to exceed upper_bound: then some value > upper_bound is returned.
+  double distance(const Eigen::Vector3d& p, double upper_bound = 1e300) const;
+  // winding-number inside test (signed ray crossings, robust to pinch vertices and
+  // overlapping closed parts); always false for open meshes
+  bool inside(const Eigen::Vector3d& p) const;
 
  private:
   struct Impl;

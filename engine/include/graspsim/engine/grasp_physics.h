@@ -1,0 +1,218 @@
+// The physics check of a grasp (issue 6): close the hand on the object kinematically, then
+// hold the closed posture with torque-limited position motors in Bullet and measure how much
+// disturbance the grasp holds: gravity along the six axis directions, forces and torques
+// ramped along +-x, +-y, +-z, and a wrench ramped along the quality's weakest direction.
+// See docs/physics.md for the settings (and the REFERENCE.md s6 findings behind them), the
+// closing coupling and the hold protocol. Frames: W world, H hand, O object mesh.
+#pragma once
+
+#include <graspsim/engine/contacts.h>
+#include <graspsim/engine/world.h>
+#include <graspsim/planner/hand_model.h>
+#include <graspsim/planner/mass_properties.h>
+#include <graspsim/planner/mesh.h>
+#include <graspsim/planner/quality.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gs {
+
+// ---------------------------------------------------------------------------------------------
+// the object as a dynamic body
+
+struct ConvexPiecesOptions {
+  // grid cells per largest extent: the surface is cut into cells of side extent / cells and
+  // every cell's patch is thickened inward into one convex piece (> 1, <= 64)
+  int cells = 8;
+  // inward thickness of a piece as a fraction of the cell side, capped at max_thickness (m);
+  // halved (up to 3 times) where the inset point would leave a closed solid (thin walls)
+  double thickness_fraction = 0.5;
+  double max_thickness = 0.01;
+  // a mesh whose volume is at least this fraction of its convex hull's is one convex piece
+  double convex_ratio = 0.92;
+};
+
+// convex pieces (points in the mesh frame O) whose union approximates the solid for contact:
+// the convex hull when the mesh is nearly convex, else thickened surface patches (an
+// approximate convex decomposition, docs/physics.md). Every piece has >= 4 points. Open
+// meshes are cut the same way (no inside checks). Throws InputError for an empty mesh or bad
+// options.
+std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMesh& mesh,
+                                                               const ConvexPiecesOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// closing the hand (item 2)
+
+// the coupling inside a finger: while a finger closes, its flexion joints advance together in
+// these ratios (per unit of the finger's closing parameter). from the joint ranges and the
+// measured DIP ~ 2/3 PIP coupling (REFERENCE.md s2): MCP 1, PIP 1.25 (100/80 deg ranges),
+// DIP 0.83 (2/3 of PIP); thumb CMC flexion 0.5, MCP 1, IP 1.2 (80/55 deg ranges, slowed).
+struct ClosingCoupling {
+  double finger_mcp = 1.0, finger_pip = 1.25, finger_dip = 0.83;
+  double thumb_cmc = 0.5, thumb_mcp = 1.0, thumb_ip = 1.2;
+};
+
+struct CloseOptions {
+  std::array<bool, kNumFingers> fingers{true, true, true, true, true};  // which fingers close
+  ClosingCoupling coupling;
+  double max_step_deg = 4.0;       // largest step of the closing parameter, deg (> 0)
+  double touch_tolerance = 0.0008;  // m: a link touches when its gap is below this (> 0)
+  int max_iterations = 400;        // per finger (>= 1)
+};
+
+struct ClosedGrasp {
+  Eigen::VectorXd q_start, q;  // rad: the start and the closed posture
+  // per link (model joint order): touches the object at the end; gap (m, < 0 penetrating)
+  std::vector<bool> link_touches;
+  std::vector<double> link_gap;
+  std::array<bool, kNumFingers> finger_touches{};
+  int touching_links = 0;
+  bool palm_touches = false;  // the palm (not moved while closing) touches the object
+  int iterations = 0;         // closing steps over all fingers
+  std::vector<WorldContact> contacts;  // at the closed posture (normal forces 0: no step)
+  // deepest overlap of a phalanx capsule with the exact mesh (m, 0 when none): the closing's
+  // own exact measure
+  double max_penetration = 0.0;
+  // world_penetration at the closed posture (manifolds and sensor spheres; the sensors are
+  // larger than the phalanges by design, so touching links show ~1-3 mm here)
+  PenetrationReport penetration;
+  std::vector<std::string> warnings;   // e.g. a link that already penetrated at the start
+};
+
+// flexes the chosen fingers of `hand` from q_start (rad, within limits) until each link
+// touches `object` in the world's current poses: each flexion joint advances (in the coupling
+// ratios) until its own link or a link beyond it in the finger touches, or its limit.
+// Kinematic and exact: gaps are distances from points along each phalanx capsule to the
+// object's mesh (MeshDistance), steps are conservative (no point can move farther than the
+// gap), so the hand never passes through the object and the object is never pushed.
+// Leaves the world's hand in the closed posture. Throws InputError for bad ids, q_start or
+// options.
+ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd& q_start,
+                       const CloseOptions& options = {});
+
+// an open posture for power grasps: fingers extended (MCP 5 deg), thumb abducted 50 deg and
+// rotated 45 deg into opposition (rad, within the limits of the model)
+Eigen::VectorXd open_hand_posture(const HandModel& model);
+
+// places the hand for a power grasp: palm facing along approach_W (the palm normal -z_H
+// points along it, the middle finger axis x_H is approach_W x up rotated by roll), moved
+// back along -approach_W from the object's centre of mass until every collider of the hand in
+// posture q clears the object by `clearance`, shifted by offset_W. Returns X_WH. Throws
+// InputError for a zero approach or a posture of the wrong size.
+Eigen::Isometry3d place_hand(const HandModel& model, const Eigen::VectorXd& q, const TriangleMesh& object,
+                             const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& approach_W,
+                             double roll_rad = 0.0, const Eigen::Vector3d& offset_W = Eigen::Vector3d::Zero(),
+                             double clearance = 0.002);
+
+// ---------------------------------------------------------------------------------------------
+// the hold test (item 3)
+
+struct HoldOptions {
+  WorldOptions world;  // dt 1/240 s, 50 solver iterations (REFERENCE.md s6); gravity ignored
+  // object body: mass 0 = density x volume (closed mesh needed); friction per object
+  double density = 1000.0;  // kg/m^3 (water)
+  double mass = 0.0;        // kg (> 0 overrides the density; required for open meshes)
+  double object_friction = 0.8;
+  double hand_friction = 0.8;  // bullet multiplies the two: mu = 0.64 by default
+  bool decompose = true;       // convex pieces for non-convex objects (else one hull)
+  ConvexPiecesOptions pieces;
+  // the hold: every joint is held at its closed angle by a position motor whose torque limit is
+  // hold_force x (distance from the joint to its fingertip), at least min_joint_torque.
+  // the squeeze (off by default, see docs/physics.md "Status"): each touching finger pushes
+  // squeeze_force along its contact normals through the Jacobian transpose; joints with a
+  // share are force-controlled (target preload_deg beyond the closed angle, torque limit =
+  // their share). in the tests here any squeeze (0.5-5 N) squeezed the object out of the grasp
+  double hold_force = 10.0;        // N
+  double squeeze_force = 0.0;      // N per finger (REFERENCE.md s6 pinch test used 5 N per pad)
+  double preload_deg = 5.0;
+  double min_joint_torque = 0.05;  // N m
+  // protocol (times in s of simulated time)
+  double settle_time = 0.25;   // gravity off, motors squeeze; then the reference pose is taken
+  // settling succeeds when the object stayed within these bounds of its start pose (the squeeze
+  // may shift it into its equilibrium) and is at rest at the end (m, deg, m/s, deg/s)
+  double settle_max_translation = 0.02;
+  double settle_max_rotation_deg = 20.0;
+  double settle_max_speed = 0.02;
+  double settle_max_angular_speed_deg = 20.0;
+  double gravity_time = 0.5;   // per gravity direction, 1 g = |gravity|
+  double gravity = 9.81;       // m/s^2
+  double ramp_time = 0.5;      // per ramp, from 0 to the maximum, gravity off
+  double max_force = 20.0;     // N, end of the force ramps and of the weakest-direction ramp
+  double max_torque = 1.0;     // N m, end of the torque ramps
+  // failure: the object moves more than this relative to the hand
+  double max_translation = 0.005;  // m
+  double max_rotation_deg = 5.0;
+  bool gravity_tests = true, force_ramps = true, torque_ramps = true, weakest_direction = true;
+  QualityOptions quality;  // for the weakest direction; mu is set to the combined friction
+};
+
+enum class DisturbanceKind { kGravity, kForce, kTorque, kWrench };
+const char* disturbance_kind_name(DisturbanceKind k);
+
+struct DisturbanceResult {
+  DisturbanceKind kind = DisturbanceKind::kGravity;
+  std::string name;  // "gravity -z", "force +x", "torque -y", "weakest"
+  Eigen::Vector3d direction_W = Eigen::Vector3d::Zero();  // gravity, force or torque axis
+  Eigen::Matrix<double, 6, 1> wrench_W = Eigen::Matrix<double, 6, 1>::Zero();  // weakest: (f, tau) per unit
+  bool held = false;         // never moved beyond the thresholds
+  double held_value = 0.0;   // N (gravity: m g when held, else 0; force; wrench scale) or N m
+  double max_value = 0.0;    // the ramp's end value (gravity: m g)
+  double translation = 0.0;  // m, largest displacement of the object seen relative to the hand
+  double rotation_deg = 0.0;
+  double fail_time = -1.0;   // s into the run at which a threshold was exceeded, -1 if held
+};
+
+struct HoldResult {
+  Eigen::VectorXd q_closed;
+  double mass = 0.0;  // kg
+  MassProperties mass_properties;  // valid when the mesh is closed (else volume 0)
+  int convex_pieces = 0;
+  double friction = 0.0;  // combined coefficient bullet uses
+  // settling under the squeeze (gravity off)
+  bool settled = false;  // the object stayed within the thresholds while the fingers squeezed
+  double settle_translation = 0.0, settle_rotation_deg = 0.0;  // largest during settling
+  double settle_speed = 0.0, settle_angular_speed_deg = 0.0;    // at the end (m/s, deg/s)
+  std::vector<WorldContact> contacts;  // after settling, with normal forces (N)
+  double grip_force = 0.0;             // sum of the contact normal forces after settling, N
+  std::optional<QualityResult> quality;  // from the closed grasp's contacts (weakest direction)
+  std::vector<DisturbanceResult> results;
+  // overall
+  int gravity_held = 0;               // of 6
+  bool holds_gravity_all = false;
+  double min_force_held = 0.0;        // N over the six force ramps
+  double min_torque_held = 0.0;       // N m over the six torque ramps
+  double weakest_held = 0.0;          // wrench scale along the weakest direction
+  // min over the force and torque ramps of held / max: 1 = everything held to the end
+  double min_ramp_fraction = 0.0;
+  double wall_ms = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// the hold test of the closed posture q_closed of `model` at X_WH on `object` at X_WO
+// (contacts_closed: the closed grasp's contacts for the weakest direction; may be empty, then
+// the contacts after settling are used). Deterministic: a fresh Bullet world per call, reset
+// to the settled state between directions. Throws InputError for an open mesh without an
+// explicit mass, bad sizes or options.
+HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,
+                     const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
+                     const std::vector<WorldContact>& contacts_closed, const HoldOptions& options = {});
+
+// quality contacts (p, n into the object) from world contacts
+std::vector<Contact> quality_contacts(const std::vector<WorldContact>& contacts);
+
+// the whole check: a world with the static object, close_hand from q_start, then hold_test
+struct GraspCheck {
+  ClosedGrasp closed;
+  HoldResult hold;
+};
+GraspCheck check_grasp(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_start,
+                       const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
+                       const CloseOptions& close_options = {}, const HoldOptions& hold_options = {});
+
+}  // namespace gs

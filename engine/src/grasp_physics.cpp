@@ -1,0 +1,765 @@
+#include <graspsim/engine/grasp_physics.h>
+#include <graspsim/planner/error.h>
+#include <graspsim/planner/kinematics.h>
+#include <graspsim/planner/mesh_distance.h>
+#include <graspsim/planner/mesh_properties.h>
+
+#include <btBulletDynamicsCommon.h>
+#include <LinearMath/btConvexHullComputer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+
+namespace gs {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// ---------------------------------------------------------------------------------------------
+// convex pieces
+
+// hull vertices and volume of a point set (bullet's exact hull computer)
+struct PhysHull {
+  std::vector<Eigen::Vector3d> vertices;
+  double volume = 0.0;
+};
+
+PhysHull phys_hull(const std::vector<Eigen::Vector3d>& pts) {
+  PhysHull h;
+  if (pts.size() < 4) return h;
+  btConvexHullComputer c;
+  c.compute(pts[0].data(), static_cast<int>(sizeof(Eigen::Vector3d)), static_cast<int>(pts.size()), 0.0, 0.0);
+  for (int i = 0; i < c.vertices.size(); ++i)
+    h.vertices.emplace_back(c.vertices[i].x(), c.vertices[i].y(), c.vertices[i].z());
+  if (h.vertices.empty()) return h;
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (const auto& v : h.vertices) o += v;
+  o /= static_cast<double>(h.vertices.size());
+  // faces are counter-clockwise edge loops seen from outside: fan triangles give the volume
+  for (int f = 0; f < c.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* e0 = &c.edges[c.faces[f]];
+    const btConvexHullComputer::Edge* e = e0->getNextEdgeOfFace();
+    const Eigen::Vector3d a = h.vertices[e0->getSourceVertex()] - o;
+    while (e->getNextEdgeOfFace() != e0) {
+      const Eigen::Vector3d b = h.vertices[e->getSourceVertex()] - o;
+      const Eigen::Vector3d d = h.vertices[e->getTargetVertex()] - o;
+      h.volume += a.dot(b.cross(d)) / 6.0;
+      e = e->getNextEdgeOfFace();
+    }
+  }
+  h.volume = std::abs(h.volume);
+  return h;
+}
+
+// at most max_points hull vertices: the extreme vertex along each of max_points directions
+// spread evenly over the sphere (a Fibonacci lattice). bullet's hull collider costs O(points)
+// per support query; a 8k-vertex scanned ball made a hold test 10x slower. the dropped
+// vertices lie within r (1 - cos(theta / 2)) of the reduced hull, theta ~ sqrt(4 pi / n): for
+// n = 256 and a 33 mm ball about 0.2 mm.
+std::vector<Eigen::Vector3d> phys_reduce(const std::vector<Eigen::Vector3d>& v, size_t max_points) {
+  if (v.size() <= max_points) return v;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : v) c += p;
+  c /= static_cast<double>(v.size());
+  std::vector<char> used(v.size(), 0);
+  std::vector<Eigen::Vector3d> out;
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (size_t k = 0; k < max_points; ++k) {
+    const double z = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(max_points);
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d d(r * std::cos(golden * k), r * std::sin(golden * k), z);
+    size_t best = 0;
+    double best_h = -1e300;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const double h = d.dot(v[i] - c);
+      if (h > best_h) {
+        best_h = h;
+        best = i;
+      }
+    }
+    if (!used[best]) {
+      used[best] = 1;
+      out.push_back(v[best]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMesh& mesh,
+                                                               const ConvexPiecesOptions& options) {
+  if (mesh.vertices.empty() || mesh.triangles.empty())
+    throw InputError("object mesh '" + mesh.name + "' is empty: no convex pieces");
+  if (options.cells < 2 || options.cells > 64)
+    throw InputError("convex pieces: cells " + std::to_string(options.cells) + " must be in 2..64");
+  if (!(options.thickness_fraction > 0.0) || !(options.max_thickness > 0.0) ||
+      !(options.convex_ratio > 0.0 && options.convex_ratio <= 1.0))
+    throw InputError("convex pieces: thickness_fraction and max_thickness must be > 0, convex_ratio in (0, 1]");
+  const MeshProperties props = mesh_properties(mesh);
+  const PhysHull whole = phys_hull(mesh.vertices);
+  // nearly convex: one piece
+  if (props.closed && whole.volume > 0.0 && props.signed_volume >= options.convex_ratio * whole.volume)
+    return {phys_reduce(whole.vertices, 256)};
+
+  // cut the surface into grid cells by triangle centroid; thicken each cell's patch inward
+  const double h = std::max(props.max_extent, 1e-6) / options.cells;
+  const double thickness = std::min(options.max_thickness, options.thickness_fraction * h);
+  std::map<std::tuple<int, int, int>, std::vector<int>> cells;  // ordered: deterministic
+  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const Eigen::Vector3d c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
+    const Eigen::Vector3d g = (c - props.bbox_min) / h;
+    cells[{static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())),
+           static_cast<int>(std::floor(g.z()))}]
+        .push_back(t);
+  }
+  std::unique_ptr<MeshDistance> dist;
+  if (props.closed) dist = std::make_unique<MeshDistance>(mesh);
+  std::vector<std::vector<Eigen::Vector3d>> pieces;
+  for (const auto& [key, tris] : cells) {
+    std::vector<Eigen::Vector3d> pts;
+    Eigen::Vector3d n_sum = Eigen::Vector3d::Zero(), p_sum = Eigen::Vector3d::Zero();
+    double a_sum = 0.0;
+    for (int t : tris) {
+      const Eigen::Vector3i& tri = mesh.triangles[t];
+      const Eigen::Vector3d a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]], c = mesh.vertices[tri[2]];
+      const Eigen::Vector3d n2 = (b - a).cross(c - a);
+      n_sum += n2;
+      p_sum += n2.norm() * (a + b + c) / 3.0;
+      a_sum += n2.norm();
+      pts.push_back(a);
+      pts.push_back(b);
+      pts.push_back(c);
+    }
+    if (!(a_sum > 0.0) || n_sum.norm() < 1e-12 * a_sum) {
+      // a closed little pocket or degenerate patch: its own hull
+      const PhysHull ph = phys_hull(pts);
+      if (ph.vertices.size() >= 4) pieces.push_back(ph.vertices);
+      continue;
+    }
+    // inset along the patch's mean inward normal; thinner where a closed solid is thin
+    const Eigen::Vector3d n_in = -n_sum.normalized();
+    const Eigen::Vector3d centre = p_sum / a_sum;
+    double t_cell = thickness;
+    if (dist) {
+      for (int k = 0; k < 3 && !dist->inside(centre + t_cell * n_in); ++k) t_cell *= 0.5;
+    }
+    const size_t n_surface = pts.size();
+    for (size_t k = 0; k < n_surface; ++k) pts.push_back(pts[k] + t_cell * n_in);
+    const PhysHull ph = phys_hull(pts);
+    if (ph.vertices.size() >= 4) pieces.push_back(ph.vertices);
+  }
+  if (pieces.empty()) return {phys_reduce(whole.vertices, 256)};
+  for (auto& p : pieces) p = phys_reduce(p, 64);
+  return pieces;
+}
+
+// ---------------------------------------------------------------------------------------------
+// closing
+
+namespace {
+
+// the flexion joints of every finger in chain order with their coupling ratio
+struct FingerChain {
+  std::vector<int> joints;
+  std::vector<double> ratio;
+  std::vector<int> links;  // links of the finger that carry capsules (moved by some joint)
+};
+
+std::array<FingerChain, kNumFingers> phys_chains(const HandModel& m, const ClosingCoupling& c) {
+  std::array<FingerChain, kNumFingers> chains;
+  for (int j = 0; j < m.num_joints(); ++j) {
+    const std::string& l = m.labels[j];
+    const int f = static_cast<int>(m.joint_finger[j]);
+    double r = 0.0;
+    if (l.find("cmc_flexion") != std::string::npos) r = m.joint_finger[j] == Finger::kThumb ? c.thumb_cmc : 0.0;
+    else if (l.find("mcp_flexion") != std::string::npos) r = m.joint_finger[j] == Finger::kThumb ? c.thumb_mcp : c.finger_mcp;
+    else if (l.find("pip_flexion") != std::string::npos) r = c.finger_pip;
+    else if (l.find("dip_flexion") != std::string::npos) r = c.finger_dip;
+    else if (l.find("ip_flexion") != std::string::npos) r = c.thumb_ip;
+    if (r > 0.0) {
+      chains[f].joints.push_back(j);
+      chains[f].ratio.push_back(r);
+    }
+  }
+  for (const HandCapsule& cap : m.capsules) {
+    if (cap.link < 0) continue;
+    FingerChain& ch = chains[static_cast<int>(m.joint_finger[cap.link])];
+    bool moved = false;
+    for (int j : ch.joints) moved |= joint_moves_link(m.tree, j, cap.link);
+    if (moved && std::find(ch.links.begin(), ch.links.end(), cap.link) == ch.links.end()) ch.links.push_back(cap.link);
+  }
+  return chains;
+}
+
+// sample points along a capsule's axis (link frame), spacing <= 4 mm
+std::vector<Eigen::Vector3d> phys_capsule_samples(const HandCapsule& c) {
+  const double len = (c.p1_L - c.p0_L).norm();
+  const int n = std::max(2, static_cast<int>(std::ceil(len / 0.004)) + 1);
+  std::vector<Eigen::Vector3d> s;
+  for (int i = 0; i < n; ++i) s.push_back(c.p0_L + (c.p1_L - c.p0_L) * (static_cast<double>(i) / (n - 1)));
+  return s;
+}
+
+// the geometry needed to measure the gap of every link to the object
+struct PhysGapModel {
+  const HandModel* model = nullptr;
+  const MeshDistance* dist = nullptr;
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();  // hand frame in the object frame
+  std::vector<std::vector<std::pair<std::vector<Eigen::Vector3d>, double>>> link_samples;  // per link
+  bool closed = false;
+
+  // signed gap (m) of link's capsules to the object; exact signed distances when `signed_`
+  double gap(const KinematicState& st, int link, bool signed_) const {
+    double g = 1e300;
+    for (const auto& [pts, r] : link_samples[link]) {
+      for (const auto& p_L : pts) {
+        const Eigen::Vector3d p_O = X_OH * point_position(st, link, p_L);
+        double d;
+        if (signed_ && closed) d = dist->query(p_O).signed_distance;
+        else d = dist->distance(p_O, g + r);
+        g = std::min(g, d - r);
+      }
+    }
+    return g;
+  }
+  // farthest distance from joint j's origin to link's capsules (bounds point speed per rad)
+  double reach(const KinematicState& st, int joint, int link) const {
+    const Eigen::Vector3d o = st.X_BJ[joint].translation();
+    double r = 0.0;
+    for (const auto& [pts, rad] : link_samples[link])
+      for (const auto& p_L : pts) r = std::max(r, (point_position(st, link, p_L) - o).norm() + rad);
+    return r;
+  }
+};
+
+}  // namespace
+
+Eigen::VectorXd open_hand_posture(const HandModel& model) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const std::string& l = model.labels[j];
+    if (l == "thumb_cmc_abduction") q[j] = 50.0 * kDeg;
+    else if (l == "thumb_cmc_rotation") q[j] = 45.0 * kDeg;
+    else if (l.find("mcp_flexion") != std::string::npos && model.joint_finger[j] != Finger::kThumb) q[j] = 5.0 * kDeg;
+  }
+  return model.clamp(q);
+}
+
+ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd& q_start,
+                       const CloseOptions& options) {
+  const HandModel& model = world.hand_model(hand);
+  const int n = model.num_joints();
+  if (q_start.size() != n)
+    throw InputError("close_hand: start posture has " + std::to_string(q_start.size()) + " angles, the hand has " +
+                     std::to_string(n));
+  if (!(options.max_step_deg > 0.0) || !(options.touch_tolerance > 0.0) || options.max_iterations < 1)
+    throw InputError("close_hand: max_step_deg and touch_tolerance must be > 0, max_iterations >= 1");
+  world.set_hand_posture(hand, q_start);  // validates the limits
+
+  PhysGapModel gm;
+  gm.model = &model;
+  gm.dist = &world.object_distance(object);
+  gm.closed = gm.dist->closed();
+  gm.X_OH = world.object_pose(object).inverse() * world.hand_pose(hand);
+  gm.link_samples.resize(n);
+  for (const HandCapsule& c : model.capsules)
+    if (c.link >= 0) gm.link_samples[c.link].push_back({phys_capsule_samples(c), c.radius});
+
+  ClosedGrasp out;
+  out.q_start = q_start;
+  out.link_touches.assign(n, false);
+  out.link_gap.assign(n, 1e300);
+  Eigen::VectorXd q = q_start;
+  const auto chains = phys_chains(model, options.coupling);
+  const double tol = options.touch_tolerance;
+  KinematicState st;
+
+  for (int f = 0; f < kNumFingers; ++f) {
+    const FingerChain& ch = chains[f];
+    if (!options.fingers[f] || ch.joints.empty()) continue;
+    std::vector<bool> active(ch.joints.size(), true);
+    std::vector<bool> touched(n, false);
+    // links that already touch or penetrate at the start (exact signed gaps)
+    forward_kinematics(model.tree, q, &st);
+    for (int l : ch.links) {
+      const double g = gm.gap(st, l, true);
+      if (g <= tol) touched[l] = true;
+      if (g < -tol) {
+        std::ostringstream os;
+        os << "link " << model.tree.joints[l].name << " (" << model.labels[l] << ") penetrates the object by "
+           << -g * 1000.0 << " mm at the start posture";
+        out.warnings.push_back(os.str());
+      }
+    }
+    for (int it = 0; it < options.max_iterations; ++it) {
+      // a joint stops when its link or a link beyond it touches, or at its upper limit
+      for (size_t k = 0; k < ch.joints.size(); ++k) {
+        const int j = ch.joints[k];
+        if (q[j] >= model.tree.joints[j].upper - 1e-12) active[k] = false;
+        for (int l : ch.links)
+          if (touched[l] && joint_moves_link(model.tree, j, l)) active[k] = false;
+      }
+      if (std::none_of(active.begin(), active.end(), [](bool a) { return a; })) break;
+      // conservative step: no point of a moving link travels farther than its gap
+      forward_kinematics(model.tree, q, &st);
+      double ds = options.max_step_deg * kDeg;
+      bool moving = false;
+      for (int l : ch.links) {
+        double v = 0.0;  // m per rad of the closing parameter
+        for (size_t k = 0; k < ch.joints.size(); ++k)
+          if (active[k] && joint_moves_link(model.tree, ch.joints[k], l))
+            v += ch.ratio[k] * gm.reach(st, ch.joints[k], l);
+        if (v <= 0.0) continue;
+        moving = true;
+        const double g = gm.gap(st, l, false);
+        ds = std::min(ds, std::max(g - 0.5 * tol, 0.0) / v);
+      }
+      if (!moving) break;
+      for (size_t k = 0; k < ch.joints.size(); ++k) {
+        if (!active[k]) continue;
+        const int j = ch.joints[k];
+        q[j] = std::min(model.tree.joints[j].upper, q[j] + ch.ratio[k] * ds);
+      }
+      ++out.iterations;
+      forward_kinematics(model.tree, q, &st);
+      for (int l : ch.links)
+        if (!touched[l] && gm.gap(st, l, false) <= tol) touched[l] = true;
+    }
+    for (int l : ch.links) out.link_touches[l] = out.link_touches[l] || touched[l];
+  }
+
+  // the result: gaps, contacts and penetration at the closed posture
+  forward_kinematics(model.tree, q, &st);
+  for (int l = 0; l < n; ++l) {
+    if (gm.link_samples[l].empty()) continue;
+    out.link_gap[l] = gm.gap(st, l, true);
+    if (out.link_gap[l] <= options.touch_tolerance) out.link_touches[l] = true;
+  }
+  for (int l = 0; l < n; ++l) {
+    if (!out.link_touches[l]) continue;
+    ++out.touching_links;
+    out.finger_touches[static_cast<int>(model.joint_finger[l])] = true;
+  }
+  out.q = q;
+  world.set_hand_posture(hand, q);
+  out.contacts = world_contacts(world, hand, object);
+  for (const WorldContact& c : out.contacts) out.palm_touches = out.palm_touches || c.link < 0;
+  out.penetration = world_penetration(world, hand, object);
+  for (int l = 0; l < n; ++l)
+    if (!gm.link_samples[l].empty()) out.max_penetration = std::max(out.max_penetration, -out.link_gap[l]);
+  return out;
+}
+
+Eigen::Isometry3d place_hand(const HandModel& model, const Eigen::VectorXd& q, const TriangleMesh& object,
+                             const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& approach_W, double roll_rad,
+                             const Eigen::Vector3d& offset_W, double clearance) {
+  if (!(approach_W.norm() > 1e-9) || !approach_W.allFinite())
+    throw InputError("place_hand: the approach direction must be a non-zero vector");
+  if (q.size() != model.num_joints())
+    throw InputError("place_hand: posture has " + std::to_string(q.size()) + " angles, the hand has " +
+                     std::to_string(model.num_joints()));
+  const Eigen::Vector3d d = approach_W.normalized();
+  // hand axes: z_H = -d (the palm faces the object), x_H perpendicular, rolled about d
+  Eigen::Vector3d ref = std::abs(d.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  Eigen::Vector3d x = (ref - ref.dot(d) * d).normalized();
+  x = Eigen::AngleAxisd(roll_rad, d) * x;
+  const Eigen::Vector3d z = -d;
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d R;
+  R << x, y, z;
+  const MeshDistance dist(object);
+  const bool closed = dist.closed();
+  KinematicState st;
+  forward_kinematics(model.tree, q, &st);
+  // every collider point of the hand (capsule samples with radius, prism corners) in H
+  std::vector<std::pair<Eigen::Vector3d, double>> pts_H;
+  for (const HandCapsule& c : model.capsules)
+    for (const auto& p : phys_capsule_samples(c)) pts_H.push_back({point_position(st, c.link, p), c.radius});
+  // prism faces sampled on a barycentric grid (their corners alone miss a face's middle)
+  for (const HandConvex& c : model.convexes) {
+    constexpr int kSub = 8;
+    for (const Eigen::Vector3i& t : c.triangles)
+      for (int u = 0; u <= kSub; ++u)
+        for (int v = 0; u + v <= kSub; ++v) {
+          const double a = static_cast<double>(u) / kSub, b = static_cast<double>(v) / kSub;
+          const Eigen::Vector3d p = (1.0 - a - b) * c.points_L[t[0]] + a * c.points_L[t[1]] + b * c.points_L[t[2]];
+          pts_H.push_back({point_position(st, c.link, p), 0.0});
+        }
+  }
+  // the palm centre (the palm's surface sample "palm_4" of the model, else the H origin)
+  Eigen::Vector3d palm_H = Eigen::Vector3d::Zero();
+  for (const HandSample& s : model.samples)
+    if (s.name == "palm_4") palm_H = point_position(st, s.link, s.p_L);
+  const MeshProperties mp = mesh_properties(object);
+  const Eigen::Vector3d c_W = X_WO * (mp.volume_centroid_valid ? mp.volume_centroid : mp.area_centroid);
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
+  auto pose_at = [&](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = R;
+    X.translation() = c_W + offset_W - t * d - R * palm_H;
+    return X;
+  };
+  auto clear = [&](double t) {
+    const Eigen::Isometry3d X_OH = X_OW * pose_at(t);
+    for (const auto& [p, r] : pts_H) {
+      const Eigen::Vector3d p_O = X_OH * p;
+      if (closed && dist.inside(p_O)) return false;
+      if (dist.distance(p_O, r + clearance) < r + clearance) return false;
+    }
+    return true;
+  };
+  // the first clear distance from outside (scan out, then bisect back in)
+  double hi = 0.0, step = std::max(mp.max_extent, 0.01) * 0.25;
+  while (!clear(hi) && hi < 4.0 * std::max(mp.max_extent, 0.01) + 0.3) hi += step;
+  double lo = std::max(0.0, hi - step);
+  if (hi > 0.0) {
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (clear(mid)) hi = mid;
+      else lo = mid;
+    }
+  }
+  return pose_at(hi);
+}
+
+// ---------------------------------------------------------------------------------------------
+// the hold test
+
+const char* disturbance_kind_name(DisturbanceKind k) {
+  switch (k) {
+    case DisturbanceKind::kGravity: return "gravity";
+    case DisturbanceKind::kForce: return "force";
+    case DisturbanceKind::kTorque: return "torque";
+    case DisturbanceKind::kWrench: return "wrench";
+  }
+  return "?";
+}
+
+std::vector<Contact> quality_contacts(const std::vector<WorldContact>& contacts) {
+  std::vector<Contact> out;
+  for (const WorldContact& c : contacts) {
+    if (!(c.n_W.norm() > 1e-9)) continue;
+    Contact k;
+    k.p = c.p_W;
+    k.n = c.n_W.normalized();
+    out.push_back(k);
+  }
+  return out;
+}
+
+namespace {
+
+// translation (m) and rotation (deg) of pose X relative to X_ref
+std::pair<double, double> phys_motion(const Eigen::Isometry3d& X_ref, const Eigen::Isometry3d& X) {
+  const double dp = (X.translation() - X_ref.translation()).norm();
+  const Eigen::AngleAxisd aa(X_ref.linear().transpose() * X.linear());
+  return {dp, std::abs(aa.angle()) / kDeg};
+}
+
+void phys_check_options(const HoldOptions& o) {
+  auto pos = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << "hold option " << name << " = " << v << " must be finite and positive";
+      throw InputError(os.str());
+    }
+  };
+  auto nonneg = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << "hold option " << name << " = " << v << " must be finite and >= 0";
+      throw InputError(os.str());
+    }
+  };
+  pos(o.density, "density");
+  nonneg(o.mass, "mass");
+  nonneg(o.object_friction, "object_friction");
+  nonneg(o.hand_friction, "hand_friction");
+  nonneg(o.squeeze_force, "squeeze_force");
+  nonneg(o.hold_force, "hold_force");
+  nonneg(o.preload_deg, "preload_deg");
+  nonneg(o.min_joint_torque, "min_joint_torque");
+  nonneg(o.settle_time, "settle_time");
+  pos(o.settle_max_translation, "settle_max_translation");
+  pos(o.settle_max_rotation_deg, "settle_max_rotation_deg");
+  pos(o.settle_max_speed, "settle_max_speed");
+  pos(o.settle_max_angular_speed_deg, "settle_max_angular_speed_deg");
+  pos(o.gravity_time, "gravity_time");
+  pos(o.gravity, "gravity");
+  pos(o.ramp_time, "ramp_time");
+  pos(o.max_force, "max_force");
+  pos(o.max_torque, "max_torque");
+  pos(o.max_translation, "max_translation");
+  pos(o.max_rotation_deg, "max_rotation_deg");
+}
+
+}  // namespace
+
+HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,
+                     const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
+                     const std::vector<WorldContact>& contacts_closed, const HoldOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  phys_check_options(options);
+  const int n = model.num_joints();
+  if (q_closed.size() != n)
+    throw InputError("hold_test: closed posture has " + std::to_string(q_closed.size()) + " angles, the hand has " +
+                     std::to_string(n));
+  HoldResult res;
+  res.q_closed = q_closed;
+  const MeshProperties mp = mesh_properties(object);
+  if (!mp.closed && options.mass <= 0.0)
+    throw InputError("object mesh '" + object.name + "' is open (" + std::to_string(mp.boundary_edges) +
+                     " boundary edges): its volume, mass and inertia are undefined; the hold test needs an "
+                     "explicit mass for it (option mass, kg)");
+
+  // the world: gravity off, the hand fixed at the wrist, the object dynamic
+  WorldOptions wo = options.world;
+  wo.gravity_W = Eigen::Vector3d::Zero();
+  World world(wo);
+  HandBodyOptions ho;
+  ho.friction = options.hand_friction;
+  const int hand = world.add_hand(model, X_WH, ho);
+  world.set_hand_posture(hand, q_closed);
+  ObjectOptions oo;
+  oo.dynamic = true;
+  oo.mass = options.mass;
+  oo.density = options.density;
+  oo.friction = options.object_friction;
+  oo.X_WO = X_WO;
+  if (options.decompose) oo.convex_pieces_O = object_convex_pieces(object, options.pieces);
+  res.convex_pieces = std::max<int>(1, static_cast<int>(oo.convex_pieces_O.size()));
+  const int obj = world.add_object(object, oo);
+  res.mass = world.object_mass(obj);
+  if (mp.closed) {
+    res.mass_properties = mass_properties(object, options.density);
+    if (options.mass > 0.0) res.mass_properties = scale_to_mass(res.mass_properties, options.mass);
+  } else {
+    res.warnings.push_back("open mesh: mass " + std::to_string(options.mass) +
+                           " kg given, inertia from the collider's bounding box");
+  }
+  // bullet's default combination of the two friction coefficients is their product
+  res.friction = options.hand_friction * options.object_friction;
+
+  // motors. every joint is held at its closed angle by a position motor whose torque limit is
+  // squeeze_force x (distance from the joint to its fingertip). the squeeze itself goes
+  // through the Jacobian transpose: each touching finger pushes squeeze_force along its
+  // contact normals (split over its contacts), tau_j = sum F n . (s_j z_j x (p - o_j)); a
+  // joint with a squeeze torque is force-controlled instead (target preload_deg beyond the
+  // closed angle in the direction of its torque, limit |tau_j|). pushing along the normals
+  // gives contact forces inside the friction cones; flexing the joints by a fixed angle instead
+  // dragged the pads along the surface and squeezed light objects out (docs/physics.md)
+  KinematicState st;
+  forward_kinematics(model.tree, q_closed, &st);
+  Eigen::VectorXd target = q_closed, torque(n), squeeze = Eigen::VectorXd::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    const int f = static_cast<int>(model.joint_finger[j]);
+    const HandFingertip& tip = model.fingertips[f];
+    const double lever = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
+    torque[j] = std::max(options.min_joint_torque, options.hold_force * lever);
+  }
+  std::array<int, kNumFingers> finger_contacts{};
+  for (const WorldContact& c : contacts_closed)
+    if (c.link >= 0) ++finger_contacts[static_cast<int>(model.joint_finger[c.link])];
+  for (const WorldContact& c : contacts_closed) {
+    if (c.link < 0) continue;
+    const int f = static_cast<int>(model.joint_finger[c.link]);
+    const double F = options.squeeze_force / finger_contacts[f];
+    const Eigen::Vector3d p_H = X_WH.inverse() * c.p_W, n_H = X_WH.linear().transpose() * c.n_W;
+    for (int j = 0; j < n; ++j) {
+      if (!joint_moves_link(model.tree, j, c.link)) continue;
+      const KinematicJoint& kj = model.tree.joints[j];
+      const Eigen::Vector3d axis = kj.sign * st.X_BJ[j].linear().col(2);
+      squeeze[j] += F * n_H.dot(axis.cross(p_H - st.X_BJ[j].translation()));
+    }
+  }
+  const double preload = std::max(options.preload_deg * kDeg, 1e-6);
+  for (int j = 0; j < n; ++j) {
+    if (std::abs(squeeze[j]) < 1e-4) continue;  // N m: no real share in the squeeze
+    const KinematicJoint& kj = model.tree.joints[j];
+    target[j] = std::clamp(q_closed[j] + (squeeze[j] > 0.0 ? preload : -preload), kj.lower, kj.upper);
+  }
+  // settle under the squeeze, ramped in over the first 60% of the settling time so that the
+  // fingers meet the object gently
+  Eigen::VectorXd limit = torque;
+  auto drive = [&](double frac) {
+    for (int j = 0; j < n; ++j)
+      if (target[j] != q_closed[j]) limit[j] = std::max(1e-4, frac * std::abs(squeeze[j]));
+    world.set_hand_motors(hand, target, limit);
+  };
+  drive(0.0);
+  const double dt = wo.time_step;
+  auto steps = [&](double t) { return std::max(1, static_cast<int>(std::lround(t / dt))); };
+  world.forget_contacts();
+  const int settle_steps = options.settle_time > 0.0 ? steps(options.settle_time) : 0;
+  double worst_t = 0.0, worst_r = 0.0;
+  const int ramp_steps = std::max(1, static_cast<int>(0.6 * settle_steps));
+  for (int i = 0; i < settle_steps; ++i) {
+    drive(std::min(1.0, static_cast<double>(i + 1) / ramp_steps));
+    const Eigen::Isometry3d X_before = world.object_pose(obj);
+    world.step();
+    const Eigen::Isometry3d X_after = world.object_pose(obj);
+    const auto [dp, dr] = phys_motion(X_WO, X_after);
+    worst_t = std::max(worst_t, dp);
+    worst_r = std::max(worst_r, dr);
+    const auto [vp, vr] = phys_motion(X_before, X_after);
+    res.settle_speed = vp / dt;
+    res.settle_angular_speed_deg = vr / dt;
+  }
+  res.settle_translation = worst_t;
+  res.settle_rotation_deg = worst_r;
+  // the squeeze may shift the object into its equilibrium; it must come to rest there
+  res.settled = worst_t <= options.settle_max_translation && worst_r <= options.settle_max_rotation_deg &&
+                res.settle_speed <= options.settle_max_speed &&
+                res.settle_angular_speed_deg <= options.settle_max_angular_speed_deg;
+  res.contacts = world_contacts(world, hand, obj);
+  for (const WorldContact& c : res.contacts) res.grip_force += c.normal_force;
+  const Eigen::Isometry3d X_ref = world.object_pose(obj);
+  const Eigen::VectorXd q_ref = model.clamp(world.hand_posture(hand));
+
+  // the quality's weakest direction (disturbance along -u: the grasp applies least along u)
+  const Eigen::Vector3d com_W = X_ref * world.object_body_frame(obj).translation();
+  const std::vector<WorldContact>& qc = contacts_closed.empty() ? res.contacts : contacts_closed;
+  if (options.weakest_direction && !qc.empty()) {
+    QualityOptions qo = options.quality;
+    qo.mu = res.friction;
+    qo.com = com_W;
+    double L = 0.0;
+    for (const auto& v : object.vertices) L = std::max(L, (X_WO * v - com_W).norm());
+    if (!qo.torque_scale) qo.torque_scale = std::max(L, 1e-3);
+    res.quality = grasp_quality(quality_contacts(qc), qo);
+  }
+
+  // one disturbance run from the settled state
+  auto run = [&](DisturbanceResult& r, double duration, const auto& load) {
+    world.set_hand_posture(hand, q_ref);
+    world.set_object_pose(obj, X_ref);
+    world.forget_contacts();
+    const int ns = steps(duration);
+    r.held = res.settled;
+    r.fail_time = res.settled ? -1.0 : 0.0;
+    if (!res.settled) return;
+    drive(1.0);
+    for (int i = 0; i < ns; ++i) {
+      const double s = static_cast<double>(i + 1) / ns;  // ramp fraction at the end of this step
+      load(s);
+      drive(1.0);
+      world.step();
+      const auto [dp, dr] = phys_motion(X_ref, world.object_pose(obj));
+      r.translation = std::max(r.translation, dp);
+      r.rotation_deg = std::max(r.rotation_deg, dr);
+      if (dp > options.max_translation || dr > options.max_rotation_deg) {
+        r.held = false;
+        r.fail_time = (i + 1) * dt;
+        // the last load that was held (the load before this step)
+        r.held_value = r.kind == DisturbanceKind::kGravity ? 0.0 : r.max_value * static_cast<double>(i) / ns;
+        // minus the lag of a free body: under a ramp of rate k a free mass m needs
+        // t = (6 m d / k)^(1/3) to move d, by which time the ramp reads k t. without this a
+        // loose object would "hold" ~1 N (27 g box, 20 N in 0.5 s, 5 mm)
+        const double rate = r.max_value / duration;
+        double inertia = 0.0, dist = 0.0;
+        if (r.kind == DisturbanceKind::kForce) {
+          inertia = res.mass;
+          dist = options.max_translation;
+        } else if (r.kind == DisturbanceKind::kTorque) {
+          const Eigen::Vector3d a_O = X_ref.linear().transpose() * r.direction_W;
+          inertia = a_O.dot(res.mass_properties.inertia_O * a_O);
+          dist = options.max_rotation_deg * kDeg;
+        }
+        if (inertia > 0.0) r.held_value = std::max(0.0, r.held_value - rate * std::cbrt(6.0 * inertia * dist / rate));
+        break;
+      }
+    }
+    if (r.held) r.held_value = r.max_value;
+  };
+  const char* axes[3] = {"x", "y", "z"};
+  if (options.gravity_tests) {
+    for (int a = 0; a < 3; ++a) {
+      for (int sgn : {-1, 1}) {
+        DisturbanceResult r;
+        r.kind = DisturbanceKind::kGravity;
+        r.direction_W = Eigen::Vector3d::Unit(a) * sgn;
+        r.name = std::string("gravity ") + (sgn < 0 ? "-" : "+") + axes[a];
+        r.max_value = res.mass * options.gravity;
+        world.set_gravity(options.gravity * r.direction_W);
+        run(r, options.gravity_time, [](double) {});
+        world.set_gravity(Eigen::Vector3d::Zero());
+        if (r.held) ++res.gravity_held;
+        res.results.push_back(r);
+      }
+    }
+    res.holds_gravity_all = res.gravity_held == 6;
+  }
+  res.min_ramp_fraction = 1.0;
+  bool any_ramp = false;
+  for (int kind = 0; kind < 2; ++kind) {
+    const bool force = kind == 0;
+    if (force ? !options.force_ramps : !options.torque_ramps) continue;
+    double min_held = 1e300;
+    for (int a = 0; a < 3; ++a) {
+      for (int sgn : {1, -1}) {
+        DisturbanceResult r;
+        r.kind = force ? DisturbanceKind::kForce : DisturbanceKind::kTorque;
+        r.direction_W = Eigen::Vector3d::Unit(a) * sgn;
+        r.name = std::string(force ? "force " : "torque ") + (sgn < 0 ? "-" : "+") + axes[a];
+        r.max_value = force ? options.max_force : options.max_torque;
+        run(r, options.ramp_time, [&](double s) {
+          const Eigen::Vector3d v = s * r.max_value * r.direction_W;
+          if (force) world.apply_object_wrench(obj, v, Eigen::Vector3d::Zero());
+          else world.apply_object_wrench(obj, Eigen::Vector3d::Zero(), v);
+        });
+        min_held = std::min(min_held, r.held_value);
+        res.min_ramp_fraction = std::min(res.min_ramp_fraction, r.held_value / r.max_value);
+        any_ramp = true;
+        res.results.push_back(r);
+      }
+    }
+    (force ? res.min_force_held : res.min_torque_held) = min_held;
+  }
+  if (!any_ramp) res.min_ramp_fraction = 0.0;
+  if (options.weakest_direction && res.quality && res.quality->weakest_direction.size() == 6) {
+    DisturbanceResult r;
+    r.kind = DisturbanceKind::kWrench;
+    r.name = "weakest";
+    const Eigen::VectorXd& u = res.quality->weakest_direction;
+    // wrench-space torques are torque / L: a unit step along -u is (f, L tau) physically
+    r.wrench_W.head<3>() = -u.head<3>();
+    r.wrench_W.tail<3>() = -res.quality->torque_scale * u.tail<3>();
+    r.direction_W = r.wrench_W.head<3>();
+    r.max_value = options.max_force;
+    run(r, options.ramp_time, [&](double s) {
+      world.apply_object_wrench(obj, s * r.max_value * Eigen::Vector3d(r.wrench_W.head<3>()),
+                                s * r.max_value * Eigen::Vector3d(r.wrench_W.tail<3>()));
+    });
+    res.weakest_held = r.held_value;
+    res.results.push_back(r);
+  } else if (options.weakest_direction) {
+    res.warnings.push_back(res.quality ? "weakest direction unavailable: quality " +
+                                             std::string(to_string(res.quality->status)) + " " + res.quality->message
+                                       : "weakest direction unavailable: no contacts");
+  }
+  res.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+GraspCheck check_grasp(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_start,
+                       const TriangleMesh& object, const Eigen::Isometry3d& X_WO, const CloseOptions& close_options,
+                       const HoldOptions& hold_options) {
+  GraspCheck out;
+  World world(hold_options.world);
+  const int hand = world.add_hand(model, X_WH);
+  ObjectOptions oo;
+  oo.X_WO = X_WO;
+  const int obj = world.add_object(object, oo);
+  out.closed = close_hand(world, hand, obj, q_start, close_options);
+  out.hold = hold_test(model, X_WH, out.closed.q, object, X_WO, out.closed.contacts, hold_options);
+  return out;
+}
+
+}  // namespace gs

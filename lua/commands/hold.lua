@@ -1,0 +1,105 @@
+-- summary: close the hand on an object in Bullet and measure how much disturbance the grasp holds
+--
+-- graspsim hold MESH [--grasp NAME] [--pose x,y,z,roll,pitch,yaw | --approach dx,dy,dz [--roll DEG]]
+--                    [--scale S] [--fingers thumb,index,...] [--density KG_M3 | --mass KG]
+--                    [--friction MU] [--out DIR] [--size PX]
+-- The object sits at the origin. --grasp names the start posture ("open", the default: fingers
+-- extended, thumb in opposition; or any posture of the hand model, e.g. "pinch"). The wrist pose
+-- is --pose (metres, degrees: X_WH = T(x,y,z) Rz(yaw) Ry(pitch) Rx(roll)) or, by default,
+-- placed automatically with the palm facing along --approach (default 0,0,-1: from above).
+-- Prints a table of the hold test and writes DIR/hold.json and DIR/hold.png (the closed grasp,
+-- contacts in red with their normals).
+local args = require "graspsim.args"
+local usage = "graspsim hold MESH [--grasp NAME] [--pose x,y,z,roll,pitch,yaw | --approach dx,dy,dz [--roll DEG]] " ..
+  "[--scale S] [--fingers LIST] [--density KG_M3 | --mass KG] [--friction MU] [--out DIR] [--size PX]"
+local opt, rest = args.parse({...}, {
+  grasp = "string", pose = "string", approach = "string", roll = "number", scale = "number",
+  fingers = "string", density = "number", mass = "number", friction = "number", out = "string",
+  size = "integer",
+}, usage)
+if #rest ~= 1 then graspsim.usage_error("expected one mesh file\nusage: " .. usage) end
+
+local function numbers(s, n, what)
+  local t = {}
+  for w in s:gmatch("[^,]+") do
+    local v = tonumber(w)
+    if not v then graspsim.usage_error(("--%s: '%s' is not a number (in '%s')"):format(what, w, s)) end
+    t[#t + 1] = v
+  end
+  if #t ~= n then graspsim.usage_error(("--%s needs %d comma-separated numbers, got '%s'"):format(what, n, s)) end
+  return t
+end
+
+local deg = math.pi / 180
+local mesh, err = graspsim.mesh.load(rest[1], { scale = opt.scale })
+if not mesh then graspsim.usage_error(err) end
+local hand = assert(graspsim.hand.load{})
+local q0
+if not opt.grasp or opt.grasp == "open" then
+  q0 = graspsim.physics.open_posture(hand)
+else
+  local msg
+  q0, msg = hand:posture(opt.grasp)
+  if not q0 then graspsim.usage_error("--grasp: " .. tostring(msg)) end
+end
+
+local pose
+if opt.pose then
+  local p = numbers(opt.pose, 6, "pose")
+  local cr, sr = math.cos(p[4] * deg), math.sin(p[4] * deg)
+  local cp, sp = math.cos(p[5] * deg), math.sin(p[5] * deg)
+  local cy, sy = math.cos(p[6] * deg), math.sin(p[6] * deg)
+  pose = {
+    { cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, p[1] },
+    { sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, p[2] },
+    { -sp, cp * sr, cp * cr, p[3] },
+    { 0, 0, 0, 1 },
+  }
+else
+  local a = opt.approach and numbers(opt.approach, 3, "approach") or { 0, 0, -1 }
+  pose = graspsim.physics.place(hand, mesh, { approach = a, roll = (opt.roll or 0) * deg, posture = q0 })
+end
+
+local fingers
+if opt.fingers then
+  fingers = {}
+  for w in opt.fingers:gmatch("[^,]+") do fingers[#fingers + 1] = w end
+end
+local out = opt.out or "out/hold"
+assert(graspsim.mkdir_p(out))
+local t0 = graspsim.clock()
+local r = graspsim.physics.check(hand, mesh, {
+  pose = pose, posture = q0, fingers = fingers, density = opt.density, mass = opt.mass, friction = opt.friction,
+})
+local wall = graspsim.clock() - t0
+local c, h = r.closed, r.hold
+
+print(("mesh %s: mass %.3f kg, %d convex pieces, friction %.2f (hand x object)"):format(rest[1], h.mass,
+  h.convex_pieces, h.friction))
+print(("closed: %d links touch (%s), palm %s, %d contacts, deepest overlap %.2f mm (%s)"):format(
+  c.touching_links, table.concat(c.touching, ", "), tostring(c.palm_touches), #c.contacts,
+  c.penetration.max_depth * 1000, c.penetration.link_name ~= "" and c.penetration.link_name or "-"))
+if h.quality ~= graspsim.json_null then
+  print(("quality: %s, epsilon %s, force closure %s"):format(h.quality.status,
+    h.quality.epsilon == graspsim.json_null and "-" or ("%.4f"):format(h.quality.epsilon), tostring(h.quality.force_closure)))
+end
+print(("settling: %s (moved %.1f mm, %.1f deg; grip %.2f N)"):format(h.settled and "at rest" or "FAILED",
+  h.settle_translation * 1000, h.settle_rotation_deg, h.grip_force))
+print(("%-12s %-5s %10s %10s %9s %9s"):format("disturbance", "held", "held", "max", "moved mm", "deg"))
+for _, d in ipairs(h.results) do
+  local unit = d.kind == "torque" and "N m" or "N"
+  print(("%-12s %-5s %6.3f %-3s %6.3f %-3s %9.2f %9.2f"):format(d.name, d.held and "yes" or "no", d.held_value,
+    unit, d.max_value, unit, d.translation * 1000, d.rotation_deg))
+end
+print(("overall: gravity held in %d/6 directions, min force held %.2f N, min torque held %.3f N m, weakest %.2f N"):format(
+  h.gravity_held, h.min_force_held, h.min_torque_held, h.weakest_held))
+print(("hold test %.0f ms, whole check %.0f ms"):format(h.wall_ms, wall * 1000))
+for _, w in ipairs(c.warnings) do print("warning: " .. w) end
+for _, w in ipairs(h.warnings) do print("warning: " .. w) end
+
+local json_path = graspsim.path_join(out, "hold.json")
+assert(graspsim.write_file_atomic(json_path, graspsim.json_encode({ mesh = rest[1], pose = pose, result = r })))
+local png = graspsim.path_join(out, "hold.png")
+local px = opt.size or 700
+assert(graspsim.physics.render(png, hand, mesh, c.q, { pose = pose, width = px, height = px }))
+print(("wrote %s and %s"):format(json_path, png))

@@ -1,0 +1,309 @@
+// graspsim.physics: the physics check of a grasp (grasp_physics.h): closing the hand, the hold
+// test, penetration, placing the hand for a power grasp and rendering a closed grasp with its
+// contacts. Results are plain tables (through JSON values). Joint and link ids are 1-based in
+// Lua (link 0 = the palm); angles rad, lengths m.
+#include <graspsim/engine/contacts.h>
+#include <graspsim/engine/grasp_physics.h>
+#include <graspsim/engine/world.h>
+#include <graspsim/engine/world_render.h>
+#include <graspsim/lua/bindings.h>
+#include <graspsim/lua/lua_util.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <memory>
+
+namespace gs::lua {
+
+const HandModel& check_hand(lua_State* L, int idx);
+std::shared_ptr<const TriangleMesh> check_mesh_shared(lua_State* L, int idx);
+
+namespace {
+
+using nlohmann::json;
+
+json phys_vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json phys_vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+// finite numbers only (JSON has no infinities): "no value" becomes null
+json phys_num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json phys_contacts(const std::vector<WorldContact>& cs) {
+  json a = json::array();
+  for (const WorldContact& c : cs) {
+    a.push_back({{"p", phys_vec(c.p_W)},
+                 {"n", phys_vec(c.n_W)},
+                 {"penetration", c.penetration},
+                 {"link", c.link + 1},
+                 {"link_name", c.link_name},
+                 {"source", contact_source_name(c.source)},
+                 {"normal_force", c.normal_force},
+                 {"count", c.count}});
+  }
+  return a;
+}
+
+json phys_penetration(const PenetrationReport& p) {
+  return {{"max_depth", p.max_depth},
+          {"link", p.link + 1},
+          {"link_name", p.link_name},
+          {"overlapping_links", p.overlapping_links}};
+}
+
+json phys_closed(const HandModel& m, const ClosedGrasp& c) {
+  json fingers = json::object();
+  for (int f = 0; f < kNumFingers; ++f) fingers[finger_name(static_cast<Finger>(f))] = c.finger_touches[f];
+  json links = json::array();
+  for (int l = 0; l < m.num_joints(); ++l)
+    if (c.link_touches[l]) links.push_back(m.tree.joints[l].name + " " + m.labels[l]);
+  return {{"q", phys_vec(c.q)},
+          {"q_start", phys_vec(c.q_start)},
+          {"touching_links", c.touching_links},
+          {"touching", links},
+          {"finger_touches", fingers},
+          {"palm_touches", c.palm_touches},
+          {"iterations", c.iterations},
+          {"contacts", phys_contacts(c.contacts)},
+          {"penetration", phys_penetration(c.penetration)},
+          {"warnings", c.warnings}};
+}
+
+json phys_hold(const HoldResult& h) {
+  json rs = json::array();
+  for (const DisturbanceResult& r : h.results) {
+    rs.push_back({{"kind", disturbance_kind_name(r.kind)},
+                  {"name", r.name},
+                  {"direction", phys_vec(r.direction_W)},
+                  {"held", r.held},
+                  {"held_value", r.held_value},
+                  {"max_value", r.max_value},
+                  {"translation", r.translation},
+                  {"rotation_deg", r.rotation_deg},
+                  {"fail_time", r.fail_time}});
+  }
+  json q = nullptr;
+  if (h.quality) {
+    q = {{"status", to_string(h.quality->status)},
+         {"epsilon", phys_num(h.quality->epsilon)},
+         {"force_closure", h.quality->force_closure},
+         {"weakest_direction", phys_vec(h.quality->weakest_direction)},
+         {"torque_scale", h.quality->torque_scale}};
+  }
+  return {{"mass", h.mass},
+          {"convex_pieces", h.convex_pieces},
+          {"friction", h.friction},
+          {"settled", h.settled},
+          {"settle_translation", h.settle_translation},
+          {"settle_rotation_deg", h.settle_rotation_deg},
+          {"grip_force", h.grip_force},
+          {"contacts", phys_contacts(h.contacts)},
+          {"quality", q},
+          {"results", rs},
+          {"gravity_held", h.gravity_held},
+          {"holds_gravity_all", h.holds_gravity_all},
+          {"min_force_held", h.min_force_held},
+          {"min_torque_held", h.min_torque_held},
+          {"weakest_held", h.weakest_held},
+          {"min_ramp_fraction", h.min_ramp_fraction},
+          {"wall_ms", h.wall_ms},
+          {"warnings", h.warnings}};
+}
+
+// the finger list option: {"thumb", "index"} -> mask
+std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
+  std::array<bool, kNumFingers> mask{true, true, true, true, true};
+  if (!has_option(L, arg, "fingers")) return mask;
+  lua_getfield(L, arg, "fingers");
+  const json j = to_json(L, lua_gettop(L));
+  lua_pop(L, 1);
+  if (!j.is_array()) throw ArgError(arg, "option 'fingers' must be an array of finger names");
+  mask.fill(false);
+  for (const json& e : j) {
+    bool found = false;
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (e.is_string() && e.get<std::string>() == finger_name(static_cast<Finger>(f))) {
+        mask[f] = true;
+        found = true;
+      }
+    }
+    if (!found) throw ArgError(arg, "option 'fingers': unknown finger " + e.dump() + " (thumb, index, middle, ring, little)");
+  }
+  return mask;
+}
+
+#define PHYS_CLOSE_KEYS "pose", "object_pose", "posture", "fingers", "max_step_deg", "touch_tolerance"
+#define PHYS_HOLD_KEYS                                                                                        \
+  "density", "mass", "friction", "hand_friction", "squeeze_force", "hold_force", "preload_deg", "settle_time", "gravity_time", \
+      "ramp_time", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
+      "force_ramps", "torque_ramps", "weakest_direction", "decompose", "time_step", "solver_iterations"
+
+CloseOptions phys_close_options(lua_State* L, int arg) {
+  CloseOptions o;
+  o.fingers = phys_fingers(L, arg);
+  o.max_step_deg = opt_number(L, arg, "max_step_deg", o.max_step_deg);
+  o.touch_tolerance = opt_number(L, arg, "touch_tolerance", o.touch_tolerance);
+  return o;
+}
+
+HoldOptions phys_hold_options(lua_State* L, int arg) {
+  HoldOptions o;
+  o.density = opt_number(L, arg, "density", o.density);
+  o.mass = opt_number(L, arg, "mass", o.mass);
+  o.object_friction = opt_number(L, arg, "friction", o.object_friction);
+  o.hand_friction = opt_number(L, arg, "hand_friction", o.hand_friction);
+  o.squeeze_force = opt_number(L, arg, "squeeze_force", o.squeeze_force);
+  o.hold_force = opt_number(L, arg, "hold_force", o.hold_force);
+  o.preload_deg = opt_number(L, arg, "preload_deg", o.preload_deg);
+  o.settle_time = opt_number(L, arg, "settle_time", o.settle_time);
+  o.gravity_time = opt_number(L, arg, "gravity_time", o.gravity_time);
+  o.ramp_time = opt_number(L, arg, "ramp_time", o.ramp_time);
+  o.max_force = opt_number(L, arg, "max_force", o.max_force);
+  o.max_torque = opt_number(L, arg, "max_torque", o.max_torque);
+  o.max_translation = opt_number(L, arg, "max_translation", o.max_translation);
+  o.max_rotation_deg = opt_number(L, arg, "max_rotation_deg", o.max_rotation_deg);
+  o.gravity_tests = opt_boolean(L, arg, "gravity_tests", o.gravity_tests);
+  o.force_ramps = opt_boolean(L, arg, "force_ramps", o.force_ramps);
+  o.torque_ramps = opt_boolean(L, arg, "torque_ramps", o.torque_ramps);
+  o.weakest_direction = opt_boolean(L, arg, "weakest_direction", o.weakest_direction);
+  o.decompose = opt_boolean(L, arg, "decompose", o.decompose);
+  o.world.time_step = opt_number(L, arg, "time_step", o.world.time_step);
+  o.world.solver_iterations = static_cast<int>(opt_integer(L, arg, "solver_iterations", o.world.solver_iterations));
+  return o;
+}
+
+Eigen::VectorXd phys_posture(lua_State* L, int arg, const HandModel& m, const Eigen::VectorXd& def) {
+  if (!has_option(L, arg, "posture")) return def;
+  lua_getfield(L, arg, "posture");
+  const Eigen::VectorXd q = check_vector(L, lua_gettop(L), m.num_joints());
+  lua_pop(L, 1);
+  return q;
+}
+
+// graspsim.physics.open_posture(hand) -> q
+int l_open_posture(lua_State* L) {
+  return guarded(L, [&] {
+    push_vector(L, open_hand_posture(check_hand(L, 1)));
+    return 1;
+  });
+}
+
+// graspsim.physics.place(hand, mesh, {approach = {x, y, z}, roll = rad, offset = {..},
+//   clearance = m, posture = q, object_pose = X_WO}) -> X_WH
+int l_place(lua_State* L) {
+  return guarded(L, [&] {
+    const HandModel& m = check_hand(L, 1);
+    const auto mesh = check_mesh_shared(L, 2);
+    check_options(L, 3, {"approach", "roll", "offset", "clearance", "posture", "object_pose"});
+    const Eigen::VectorXd q = phys_posture(L, 3, m, open_hand_posture(m));
+    push_transform(L, place_hand(m, q, *mesh, opt_transform(L, 3, "object_pose", Eigen::Isometry3d::Identity()),
+                                 opt_vec3(L, 3, "approach", Eigen::Vector3d(0, 0, -1)), opt_number(L, 3, "roll", 0.0),
+                                 opt_vec3(L, 3, "offset", Eigen::Vector3d::Zero()),
+                                 opt_number(L, 3, "clearance", 0.002)));
+    return 1;
+  });
+}
+
+// graspsim.physics.close(hand, mesh, {pose, object_pose, posture, fingers, max_step_deg,
+//   touch_tolerance}) -> closed grasp table
+int l_close(lua_State* L) {
+  return guarded(L, [&] {
+    const HandModel& m = check_hand(L, 1);
+    const auto mesh = check_mesh_shared(L, 2);
+    check_options(L, 3, {PHYS_CLOSE_KEYS});
+    const CloseOptions co = phys_close_options(L, 3);
+    World world;
+    const int hand = world.add_hand(m, opt_transform(L, 3, "pose", Eigen::Isometry3d::Identity()));
+    ObjectOptions oo;
+    oo.X_WO = opt_transform(L, 3, "object_pose", Eigen::Isometry3d::Identity());
+    const int obj = world.add_object(*mesh, oo);
+    const ClosedGrasp c = close_hand(world, hand, obj, phys_posture(L, 3, m, open_hand_posture(m)), co);
+    push_json(L, phys_closed(m, c));
+    return 1;
+  });
+}
+
+// graspsim.physics.hold(hand, mesh, q_closed, {pose, object_pose, <hold options>}) -> table.
+// the weakest direction comes from the contacts after settling.
+int l_hold(lua_State* L) {
+  return guarded(L, [&] {
+    const HandModel& m = check_hand(L, 1);
+    const auto mesh = check_mesh_shared(L, 2);
+    const Eigen::VectorXd q = check_vector(L, 3, m.num_joints());
+    check_options(L, 4, {"pose", "object_pose", PHYS_HOLD_KEYS});
+    const HoldOptions ho = phys_hold_options(L, 4);
+    const HoldResult r = hold_test(m, opt_transform(L, 4, "pose", Eigen::Isometry3d::Identity()), q, *mesh,
+                                   opt_transform(L, 4, "object_pose", Eigen::Isometry3d::Identity()), {}, ho);
+    push_json(L, phys_hold(r));
+    return 1;
+  });
+}
+
+// graspsim.physics.check(hand, mesh, {<close options>, <hold options>}) -> {closed = .., hold = ..}
+int l_check(lua_State* L) {
+  return guarded(L, [&] {
+    const HandModel& m = check_hand(L, 1);
+    const auto mesh = check_mesh_shared(L, 2);
+    check_options(L, 3, {PHYS_CLOSE_KEYS, PHYS_HOLD_KEYS});
+    const CloseOptions co = phys_close_options(L, 3);
+    const HoldOptions ho = phys_hold_options(L, 3);
+    const GraspCheck g = check_grasp(m, opt_transform(L, 3, "pose", Eigen::Isometry3d::Identity()),
+                                     phys_posture(L, 3, m, open_hand_posture(m)), *mesh,
+                                     opt_transform(L, 3, "object_pose", Eigen::Isometry3d::Identity()), co, ho);
+    push_json(L, json{{"closed", phys_closed(m, g.closed)}, {"hold", phys_hold(g.hold)}});
+    return 1;
+  });
+}
+
+// graspsim.physics.penetration(world, hand_id, object_id) -> {max_depth, link, link_name,
+//   overlapping_links} for the world's current poses
+int l_penetration(lua_State* L) {
+  return guarded(L, [&] {
+    World& w = check_object<World>(L, 1, "graspsim.World");
+    push_json(L, phys_penetration(world_penetration(w, static_cast<int>(check_integer(L, 2)) - 1,
+                                                    static_cast<int>(check_integer(L, 3)) - 1)));
+    return 1;
+  });
+}
+
+// graspsim.physics.render(path, hand, mesh, q, {pose, object_pose, width, height, view, up,
+//   contacts = true}) -> true | nil, message: the grasp with its contacts marked
+int l_render(lua_State* L) {
+  return fallible(L, [&] {
+    const std::string path = check_string(L, 1);
+    const HandModel& m = check_hand(L, 2);
+    const auto mesh = check_mesh_shared(L, 3);
+    const Eigen::VectorXd q = check_vector(L, 4, m.num_joints());
+    check_options(L, 5, {"pose", "object_pose", "width", "height", "view", "up", "contacts"});
+    World world;
+    const int hand = world.add_hand(m, opt_transform(L, 5, "pose", Eigen::Isometry3d::Identity()));
+    ObjectOptions oo;
+    oo.X_WO = opt_transform(L, 5, "object_pose", Eigen::Isometry3d::Identity());
+    oo.color = Color{0.85f, 0.75f, 0.45f, 1.0f};
+    const int obj = world.add_object(*mesh, oo);
+    world.set_hand_posture(hand, q);
+    WorldRenderOptions ro;
+    ro.width_px = static_cast<int>(opt_integer(L, 5, "width", ro.width_px));
+    ro.height_px = static_cast<int>(opt_integer(L, 5, "height", ro.height_px));
+    ro.view_W = opt_vec3(L, 5, "view", ro.view_W);
+    ro.up_W = opt_vec3(L, 5, "up", ro.up_W);
+    if (opt_boolean(L, 5, "contacts", true)) ro.contacts = world_contacts(world, hand, obj);
+    write_png(render_world(world, ro), path);
+    lua_pushboolean(L, 1);
+    return 1;
+  });
+}
+
+const luaL_Reg kPhysicsFuncs[] = {{"open_posture", l_open_posture}, {"place", l_place},
+                                  {"close", l_close},               {"hold", l_hold},
+                                  {"check", l_check},               {"penetration", l_penetration},
+                                  {"render", l_render},             {nullptr, nullptr}};
+
+}  // namespace
+
+void open_physics(lua_State* L) { register_module(L, "physics", kPhysicsFuncs); }
+
+}  // namespace gs::lua

@@ -1,0 +1,105 @@
+// Hand alignment (thesis Ch. 4, "Grasp Alignment", and the Appendix): find hand poses X_OH that
+// put the contact samples of a grasp shape on the object surface.
+//
+//  1. the control frame: three contact samples of the hand shape (GraspShape::control_frame);
+//  2. object sample triangles whose side lengths match the control frame's within epsilon_d,
+//     found with a kd-tree over the object samples: for each first vertex A, the candidates for
+//     B and C lie in spherical shells around A (radius searches), and only B-C pairs whose
+//     distance matches are kept, so the cost is N times the shell populations, not N^3; the
+//     sample normals must also agree (hand normals point into the hand, object normals out of
+//     the object, so they are parallel at a contact);
+//  3. the transform of the Appendix (triangle frames), refined by least squares (Kabsch) on
+//     all contact samples against their closest surface points (two iterations);
+//  4. acceptance: every transformed contact sample within distance_threshold of the object
+//     surface (exact point-to-mesh distance, MeshDistance), and no finger capsule or sensor
+//     sphere pressed into the object deeper than max_penetration (the thesis's future-work
+//     item: the hand must not end up inside the object).
+//
+// Thesis defaults: epsilon_d and the distance threshold were both 1.5 scene units (Fig. 4.10,
+// a sphere of radius 8.2 units; with centimetres, 15 mm). Our defaults are tighter because our
+// distances are exact point-to-surface distances rather than nearest-sample distances.
+#pragma once
+
+#include <graspsim/planner/grasp_database.h>
+#include <graspsim/planner/hand_model.h>
+#include <graspsim/planner/mesh_distance.h>
+#include <graspsim/planner/sampling.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace gs {
+
+struct AlignmentOptions {
+  double epsilon_d = 0.006;           // m, side-length tolerance of matching triangles
+  double distance_threshold = 0.008;  // m, max distance of every contact sample to the surface
+  double normal_tolerance_deg = 50;   // max angle between hand and object sample normals at
+                                      // the triangle's corners and after the fit (180 = off)
+  bool refine = true;                 // least-squares refinement over all contact samples
+  bool reject_penetration = true;
+  double max_penetration = 0.006;     // m, deepest allowed press of a capsule or sensor sphere
+                                      // into the object (soft tissue; below the thinnest
+                                      // finger radius, 7 mm, so no bone axis is inside), >= 0
+  int max_triangles = 20000;          // stop after this many candidate triangles (> 0)
+  int max_alignments = 500;           // stop after this many accepted alignments (> 0)
+};
+
+struct Alignment {
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();  // hand frame in the object frame
+  double rms_error = 0.0;  // m, RMS distance of the contact samples to the surface
+  double max_error = 0.0;  // m, largest such distance
+  double penetration = 0.0;  // m, deepest press of a capsule or sensor (0 when none)
+  std::array<int, 3> object_samples{-1, -1, -1};  // the matched object triangle
+};
+
+struct AlignmentResult {
+  std::vector<Alignment> alignments;  // accepted, in search order
+  int64_t triangles = 0;               // matching object triangles tried
+  int64_t rejected_distance = 0;
+  int64_t rejected_penetration = 0;
+  bool truncated = false;              // a max_* limit was reached
+};
+
+// the Appendix: the rigid transform that maps triangle A1B1C1 onto the congruent A2B2C2
+// (exactly for congruent triangles; for near-congruent ones the frames of A->B and of the
+// triangle planes are matched and the centroids coincide). Note: the Appendix prints
+// R_ij = e2_i . e1_j, which is F2^T F1 with the frame axes as columns; the rotation that maps
+// triangle 1 onto triangle 2 in a common frame is F2 F1^T (both agree only when F1 = I), and
+// t = C2 - R C1 (C the centroids). Preconditions: neither triangle is degenerate.
+Eigen::Isometry3d triangle_transform(const Eigen::Vector3d& a1, const Eigen::Vector3d& b1,
+                                     const Eigen::Vector3d& c1, const Eigen::Vector3d& a2,
+                                     const Eigen::Vector3d& b2, const Eigen::Vector3d& c2);
+
+// least squares rigid fit (Kabsch/Horn with SVD): X minimising sum |X from_i - to_i|^2.
+// precondition: equal sizes, at least 3 points.
+Eigen::Isometry3d fit_rigid(const std::vector<Eigen::Vector3d>& from,
+                            const std::vector<Eigen::Vector3d>& to);
+
+// the deepest press of the hand's capsules (axis points) and sensor spheres into the object
+// for posture q at X_OH (m, 0 when nothing touches). closed meshes use the inside test, open
+// ones the side of the closest surface (pseudo-normal). early exit once above `stop_above`.
+double hand_penetration(const HandModel& hand, const KinematicState& state,
+                        const MeshDistance& object, const Eigen::Isometry3d& X_OH,
+                        double stop_above = 1e300);
+
+// all alignments of grasp (computed for hand) on the object given by its samples (outward
+// normals) and its surface. throws InputError for bad options or fewer than 3 samples.
+AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
+                            const std::vector<SurfaceSample>& object_samples,
+                            const MeshDistance& object, const AlignmentOptions& options = {});
+
+// the wrist pose as the upper-body module takes it (thesis s"Connecting to the Upper Body"):
+// position of the hand frame origin (wrist crease), palm normal (-z of H) and finger
+// direction (x of H), all in the object frame
+struct WristPose {
+  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();
+  Eigen::Vector3d palm_normal_O = -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d finger_direction_O = Eigen::Vector3d::UnitX();
+};
+WristPose wrist_pose(const Eigen::Isometry3d& X_OH);
+
+}  // namespace gs

@@ -1,0 +1,163 @@
+#include <graspsim/planner/alignment.h>
+#include <graspsim/planner/error.h>
+#include <graspsim/planner/grasp_database.h>
+#include <graspsim/planner/mesh_io.h>
+#include <graspsim/planner/mesh_primitives.h>
+#include <graspsim/planner/shape_matching.h>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+namespace gs {
+namespace {
+
+using Eigen::Vector3d;
+
+const HandModel& hand() {
+  static const HandModel h = load_hand_model(HandSide::kRight, HandSize{});
+  return h;
+}
+const GraspDatabase& db() {
+  static const GraspDatabase d = load_grasp_database(default_grasp_database_path(), hand());
+  return d;
+}
+
+Eigen::Isometry3d some_pose() {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(2.0, Vector3d(0.3, 0.9, -0.2).normalized()).toRotationMatrix();
+  X.translation() = Vector3d(0.12, -0.05, 0.3);
+  return X;
+}
+
+TEST(Alignment, AppendixTransformMapsCongruentTriangles) {
+  const Vector3d a(0.01, 0.02, 0.0), b(0.09, 0.01, 0.02), c(0.03, 0.07, -0.01);
+  const Eigen::Isometry3d X = some_pose();
+  const Eigen::Isometry3d T = triangle_transform(a, b, c, X * a, X * b, X * c);
+  EXPECT_NEAR((T.matrix() - X.matrix()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-12);
+}
+
+TEST(Alignment, LeastSquaresFitRecoversTheTransform) {
+  std::vector<Vector3d> from, to;
+  std::mt19937_64 rng(4);
+  const Eigen::Isometry3d X = some_pose();
+  for (int i = 0; i < 10; ++i) {
+    from.emplace_back(uniform01(rng), uniform01(rng), uniform01(rng));
+    to.push_back(X * from.back());
+  }
+  EXPECT_NEAR((fit_rigid(from, to).matrix() - X.matrix()).norm(), 0.0, 1e-9);
+}
+
+// the object is a set of small square patches at the contact samples of a grasp moved by a
+// known pose; the alignment must find that pose
+TEST(Alignment, RecoversAKnownTransform) {
+  const GraspShape& g = db().grasps[static_cast<size_t>(db().find("large_diameter"))];
+  const Eigen::Isometry3d X = some_pose();
+  TriangleMesh patches;
+  patches.name = "patches";
+  std::vector<SurfaceSample> samples;
+  for (const SurfaceSample& s : g.samples_H) {
+    const Vector3d p = X * s.p, n = X.linear() * s.n;
+    const Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+    const int base = static_cast<int>(patches.vertices.size());
+    for (const Vector3d& d : {Vector3d(u + v), Vector3d(-u + v), Vector3d(-u - v), Vector3d(u - v)}) patches.vertices.push_back(p + 0.003 * d);
+    patches.triangles.emplace_back(base, base + 1, base + 2);
+    patches.triangles.emplace_back(base, base + 2, base + 3);
+    samples.push_back({p, n, -1});
+  }
+  const MeshDistance md(patches);
+  AlignmentOptions o;
+  o.reject_penetration = false;
+  const AlignmentResult r = align_grasp(g, hand(), samples, md, o);
+  ASSERT_FALSE(r.alignments.empty());
+  double best = 1e9;
+  for (const Alignment& a : r.alignments) best = std::min(best, (a.X_OH.matrix() - X.matrix()).norm());
+  EXPECT_LT(best, 1e-6);
+  // the wrist pose of that alignment: palm normal -z and fingers x of the hand frame
+  const WristPose w = wrist_pose(X);
+  EXPECT_NEAR((w.palm_normal_O - X.linear() * Vector3d(0, 0, -1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((w.finger_direction_O - X.linear() * Vector3d(1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((w.p_O - X.translation()).norm(), 0.0, 1e-12);
+}
+
+struct AlignRun {
+  std::vector<SurfaceSample> samples;
+  AlignmentResult result;
+};
+
+AlignRun align_on(const TriangleMesh& m, const std::string& grasp, uint64_t seed, const AlignmentOptions& o = {}) {
+  std::mt19937_64 rng(seed);
+  AlignRun r;
+  r.samples = sample_surface(m, 1000, rng);
+  const MeshDistance md(m);
+  r.result = align_grasp(db().grasps[static_cast<size_t>(db().find(grasp))], hand(), r.samples, md, o);
+  std::printf("%s / %s: %zu alignments of %lld triangles (rejected %lld by distance, %lld by penetration)\n",
+              m.name.c_str(), grasp.c_str(), r.result.alignments.size(), static_cast<long long>(r.result.triangles),
+              static_cast<long long>(r.result.rejected_distance), static_cast<long long>(r.result.rejected_penetration));
+  return r;
+}
+
+TEST(Alignment, NoAcceptedAlignmentPutsTheHandInsideTheObject) {
+  const TriangleMesh mug = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_048_hammer.obj").mesh;
+  const MeshDistance md(mug);
+  AlignmentOptions o;
+  o.distance_threshold = 0.010;
+  const AlignRun r = align_on(mug, "small_diameter", 3, o);
+  ASSERT_FALSE(r.result.alignments.empty());
+  KinematicState st;
+  const GraspShape& g = db().grasps[static_cast<size_t>(db().find("small_diameter"))];
+  forward_kinematics(hand().tree, g.q, &st);
+  for (const Alignment& a : r.result.alignments) {
+    EXPECT_LE(hand_penetration(hand(), st, md, a.X_OH), o.max_penetration + 1e-12);
+    // no bone axis (capsule segment) point and no sensor centre inside the hammer
+    for (const HandCapsule& c : hand().capsules) {
+      const Eigen::Isometry3d X = a.X_OH * st.X_BL[static_cast<size_t>(c.link)];
+      for (double t : {0.0, 0.5, 1.0}) EXPECT_FALSE(md.inside(X * (c.p0_L + t * (c.p1_L - c.p0_L))));
+    }
+    for (const HandSensor& s : hand().sensors) {
+      const Eigen::Isometry3d X = s.link < 0 ? a.X_OH : a.X_OH * st.X_BL[static_cast<size_t>(s.link)];
+      EXPECT_FALSE(md.inside(X * s.p_L)) << s.name;  // the hammer is thinner than a sensor
+    }
+    // every contact sample within the threshold of the surface
+    for (const SurfaceSample& s : g.samples_H) EXPECT_LE(md.distance(a.X_OH * s.p), o.distance_threshold + 1e-12);
+  }
+  // with the check off, some alignments do put the hand into the hammer
+  AlignmentOptions off = o;
+  off.reject_penetration = false;
+  const AlignRun r2 = align_on(mug, "small_diameter", 3, off);
+  EXPECT_GT(r.result.rejected_penetration, 0);
+  EXPECT_EQ(r2.result.rejected_penetration, 0);
+  int pressed = 0;
+  for (const Alignment& a : r2.result.alignments) pressed += hand_penetration(hand(), st, md, a.X_OH) > o.max_penetration;
+  EXPECT_GT(pressed, 0);
+}
+
+TEST(Alignment, SameSeedSameResult) {
+  const TriangleMesh c = make_cylinder(0.03, 0.15, 48, "cylinder_r30");
+  const AlignRun a = align_on(c, "medium_wrap", 11), b = align_on(c, "medium_wrap", 11);
+  ASSERT_EQ(a.result.alignments.size(), b.result.alignments.size());
+  ASSERT_FALSE(a.result.alignments.empty());
+  for (size_t i = 0; i < a.result.alignments.size(); ++i) {
+    EXPECT_EQ(a.result.alignments[i].X_OH.matrix(), b.result.alignments[i].X_OH.matrix());
+  }
+}
+
+TEST(Alignment, BadOptionsAreInputErrors) {
+  const TriangleMesh c = make_cylinder(0.03, 0.15);
+  const MeshDistance md(c);
+  std::mt19937_64 rng(1);
+  const auto s = sample_surface(c, 50, rng);
+  AlignmentOptions o;
+  o.epsilon_d = 0;
+  EXPECT_THROW(align_grasp(db().grasps[0], hand(), s, md, o), InputError);
+  o = {};
+  o.normal_tolerance_deg = 200;
+  EXPECT_THROW(align_grasp(db().grasps[0], hand(), s, md, o), InputError);
+  EXPECT_THROW(align_grasp(db().grasps[0], hand(), std::vector<SurfaceSample>(2), md), InputError);
+}
+
+}  // namespace
+}  // namespace gs

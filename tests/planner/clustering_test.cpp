@@ -1,0 +1,131 @@
+#include <graspsim/planner/alignment.h>
+#include <graspsim/planner/clustering.h>
+#include <graspsim/planner/error.h>
+#include <graspsim/planner/grasp_database.h>
+#include <graspsim/planner/mesh_io.h>
+#include <graspsim/planner/sampling.h>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+#include <set>
+
+namespace gs {
+namespace {
+
+using Eigen::Vector3d;
+
+Eigen::Isometry3d pose(const Vector3d& t, const Vector3d& axis, double angle) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  X.translation() = t;
+  return X;
+}
+
+// four tight groups of 30 noisy poses, plus three far outliers
+std::vector<Eigen::Isometry3d> four_groups(std::vector<int>* truth, bool outliers) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::vector<Eigen::Isometry3d> centres = {
+      pose(Vector3d(0, 0, 0), Vector3d(0, 0, 1), 0.0), pose(Vector3d(0.1, 0, 0), Vector3d(0, 0, 1), 2.0),
+      pose(Vector3d(0, 0.1, 0), Vector3d(1, 0, 0), 1.5), pose(Vector3d(0, 0, 0), Vector3d(0, 1, 0), 3.0)};
+  std::vector<Eigen::Isometry3d> out;
+  for (int c = 0; c < 4; ++c) {
+    for (int i = 0; i < 30; ++i) {
+      const Eigen::Isometry3d n = pose(Vector3d(g(rng), g(rng), g(rng)) * 0.003, Vector3d(g(rng), g(rng), g(rng)), 0.05 * std::abs(g(rng)));
+      out.push_back(centres[c] * n);
+      truth->push_back(c);
+    }
+  }
+  if (outliers) {
+    for (int i = 0; i < 3; ++i) {
+      out.push_back(pose(Vector3d(1.0 + i, -2.0, 0.5 * i), Vector3d(1, 1, 0), 0.7 * i));
+      truth->push_back(-1);
+    }
+  }
+  return out;
+}
+
+TEST(Clustering, RotationDistanceTreatsRotationsAsRotations) {
+  const auto a = pose(Vector3d::Zero(), Vector3d(0, 0, 1), 0.1), b = pose(Vector3d::Zero(), Vector3d(0, 0, 1), -0.1);
+  EXPECT_NEAR(pose_distance(a, b, 0.05), 0.05 * 0.2, 1e-12);
+  // a half turn is the largest rotation distance, whatever the axis
+  const auto c = pose(Vector3d::Zero(), Vector3d(1, 0, 0), std::numbers::pi);
+  EXPECT_NEAR(pose_distance(Eigen::Isometry3d::Identity(), c, 1.0), std::numbers::pi, 1e-9);
+  EXPECT_NEAR(pose_distance(a, pose(Vector3d(0.03, 0.04, 0), Vector3d(0, 0, 1), 0.1), 0.05), 0.05, 1e-12);
+}
+
+TEST(Clustering, FindsTheGroupsDespiteOutliersAndReturnsMembers) {
+  std::vector<int> truth;
+  const auto poses = four_groups(&truth, true);
+  std::mt19937_64 rng(1);
+  const ClusterResult r = cluster_poses(poses, {}, rng);
+  ASSERT_EQ(r.k, 4);
+  std::set<int> medoid_truth;
+  for (const PoseGroup& g : r.groups) {
+    EXPECT_EQ(g.members.size(), 30u);
+    const int t = truth[static_cast<size_t>(g.medoid)];
+    medoid_truth.insert(t);
+    for (int m : g.members) EXPECT_EQ(truth[static_cast<size_t>(m)], t);
+    // the representative is a member and a proper rotation
+    EXPECT_NE(std::find(g.members.begin(), g.members.end(), g.medoid), g.members.end());
+    EXPECT_NEAR(poses[static_cast<size_t>(g.medoid)].linear().determinant(), 1.0, 1e-9);
+  }
+  EXPECT_EQ(medoid_truth.size(), 4u);
+  EXPECT_EQ(r.outliers.size(), 3u);
+}
+
+TEST(Clustering, AutomaticKAndDeterminism) {
+  std::vector<int> truth;
+  auto poses = four_groups(&truth, false);
+  poses.resize(90);  // three groups
+  ClusterOptions o;
+  o.k = 0;
+  std::mt19937_64 a(3), b(3);
+  const ClusterResult ra = cluster_poses(poses, o, a), rb = cluster_poses(poses, o, b);
+  EXPECT_EQ(ra.k, 3);
+  EXPECT_GT(ra.silhouette, 0.5);
+  ASSERT_EQ(ra.groups.size(), rb.groups.size());
+  for (size_t i = 0; i < ra.groups.size(); ++i) EXPECT_EQ(ra.groups[i].members, rb.groups[i].members);
+}
+
+TEST(Clustering, FewPosesAndBadOptions) {
+  std::mt19937_64 rng(1);
+  EXPECT_EQ(cluster_poses({}, {}, rng).k, 0);
+  const ClusterResult one = cluster_poses({Eigen::Isometry3d::Identity()}, {}, rng);
+  EXPECT_EQ(one.k, 1);
+  ClusterOptions o;
+  o.rotation_scale = 0;
+  EXPECT_THROW(cluster_poses({}, o, rng), InputError);
+  o = {};
+  o.k = -1;
+  EXPECT_THROW(cluster_poses({}, o, rng), InputError);
+}
+
+// on real objects the groups are different hand poses, not copies of one
+TEST(Clustering, GroupsOnTheHammerAreDistinctPoses) {
+  const HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
+  const GraspDatabase db = load_grasp_database(default_grasp_database_path(), hand);
+  const TriangleMesh m = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_048_hammer.obj").mesh;
+  const MeshDistance md(m);
+  std::mt19937_64 rng(1);
+  const auto s = sample_surface(m, 1000, rng);
+  AlignmentOptions ao;
+  ao.distance_threshold = 0.010;
+  const AlignmentResult a = align_grasp(db.grasps[static_cast<size_t>(db.find("small_diameter"))], hand, s, md, ao);
+  ASSERT_GE(a.alignments.size(), 20u);
+  std::vector<Eigen::Isometry3d> poses;
+  for (const Alignment& al : a.alignments) poses.push_back(al.X_OH);
+  const ClusterResult r = cluster_poses(poses, {}, rng);
+  ASSERT_GE(r.k, 2);
+  for (int i = 0; i < r.k; ++i) {
+    for (int j = i + 1; j < r.k; ++j) {
+      EXPECT_GT(pose_distance(poses[static_cast<size_t>(r.groups[i].medoid)], poses[static_cast<size_t>(r.groups[j].medoid)], 0.05), 0.02);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gs

@@ -1,0 +1,105 @@
+#include <graspsim/planner/error.h>
+#include <graspsim/planner/grasp_database.h>
+#include <graspsim/planner/mesh_primitives.h>
+#include <graspsim/planner/shape_matching.h>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+#include <string>
+
+namespace gs {
+namespace {
+
+using Eigen::Vector3d;
+
+const HandModel& hand() {
+  static const HandModel h = load_hand_model(HandSide::kRight, HandSize{});
+  return h;
+}
+const GraspDatabase& db() {
+  static const GraspDatabase d = load_grasp_database(default_grasp_database_path(), hand());
+  return d;
+}
+
+int rank_of(const std::vector<GraspMatch>& r, const std::string& name) {
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (r[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<GraspMatch> rank_mesh(const TriangleMesh& m, int count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const ObjectFeatureIndex idx(sample_surface(m, count, rng));
+  const auto r = rank_grasps(db(), idx);
+  std::printf("ranking on %s:", m.name.c_str());
+  for (const auto& g : r) std::printf(" %s(%.2f)", g.name.c_str(), g.score);
+  std::printf("\n");
+  return r;
+}
+
+TEST(ShapeMatching, NearestFeatureIsExact) {
+  std::mt19937_64 rng(2);
+  const auto s = sample_surface(make_box(Vector3d(0.1, 0.05, 0.02)), 60, rng);
+  const ObjectFeatureIndex idx(s);
+  ASSERT_EQ(idx.features().size(), 60 * 59 / 2);
+  // brute force nearest over every object feature
+  const Vector3d q(0.04, 1.2, 0.9);
+  double best = 1e300;
+  for (const auto& f : idx.features().f) best = std::min(best, feature_difference(q, f));
+  int at = -1;
+  EXPECT_NEAR(idx.nearest(q, &at), best, 1e-12);
+  EXPECT_NEAR(feature_difference(q, idx.features().f[at]), best, 1e-12);
+}
+
+// the contact samples of a grasp, used as an object, are matched by that grasp best
+TEST(ShapeMatching, HandShapeMatchesItsOwnGraspBest) {
+  for (const GraspShape& g : db().grasps) {
+    const ObjectFeatureIndex idx(g.samples_H);
+    const auto r = rank_grasps(db(), idx);
+    EXPECT_EQ(r[0].name, g.name) << "ranked first: " << r[0].name;
+    EXPECT_NEAR(r[rank_of(r, g.name)].dissimilarity, 0.0, 1e-9);
+  }
+}
+
+TEST(ShapeMatching, CylinderPrefersAPowerWrapToAPinch) {
+  const auto r = rank_mesh(make_cylinder(0.02, 0.2, 64, "cylinder_r20"), 1000, 1);
+  int best_wrap = 1000;
+  for (const char* w : {"small_diameter", "medium_wrap", "adducted_thumb", "light_tool", "large_diameter"}) {
+    best_wrap = std::min(best_wrap, rank_of(r, w));
+  }
+  EXPECT_LT(best_wrap, rank_of(r, "thumb_index"));
+  EXPECT_LT(best_wrap, rank_of(r, "thumb_2_finger"));
+  EXPECT_LT(best_wrap, 3);
+}
+
+TEST(ShapeMatching, SphereRanksASphericalGraspNearTheTop) {
+  const auto r = rank_mesh(make_sphere(0.04, 4, "sphere_r40"), 1000, 1);
+  const int best = std::min({rank_of(r, "power_sphere"), rank_of(r, "precision_sphere"), rank_of(r, "tripod")});
+  EXPECT_LT(best, 3);
+}
+
+TEST(ShapeMatching, SameSeedSameRanking) {
+  const TriangleMesh m = make_cylinder(0.03, 0.12);
+  const auto a = rank_mesh(m, 400, 7), b = rank_mesh(m, 400, 7);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].name, b[i].name);
+    EXPECT_EQ(a[i].score, b[i].score);
+  }
+}
+
+TEST(ShapeMatching, BadOptionsAreInputErrors) {
+  std::mt19937_64 rng(2);
+  const ObjectFeatureIndex idx(sample_surface(make_sphere(0.03), 50, rng));
+  MatchOptions o;
+  o.missing_contact_cost = -1;
+  EXPECT_THROW(rank_grasps(db(), idx, o), InputError);
+  EXPECT_THROW(ObjectFeatureIndex(std::vector<SurfaceSample>(1)), InputError);
+}
+
+}  // namespace
+}  // namespace gs
