@@ -25,6 +25,8 @@ void open_physics(lua_State* L);
 void open_grasp(lua_State* L);
 // graspsim.posture: finger and upper-body posture prediction, upper bodies (lua/src/lua_posture.cpp)
 void open_posture(lua_State* L);
+// graspsim.quality: grasp quality, contacts from a world, JSON Lines (lua/src/lua_quality.cpp)
+void open_quality(lua_State* L);
 
 // opens every binding. the global table `graspsim` exists when this is called.
 inline void open_all(lua_State* L) {
@@ -36,6 +38,7 @@ inline void open_all(lua_State* L) {
   open_physics(L);
   open_grasp(L);
   open_posture(L);
+  open_quality(L);
 }
 
 }  // namespace gs::lua
