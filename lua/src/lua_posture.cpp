@@ -22,6 +22,21 @@ std::shared_ptr<const TriangleMesh> check_mesh_shared(lua_State* L, int idx);
 
 namespace {
 
+// the solver fields shared by both result tables (the table is on the top of the stack)
+template <class Result>
+void posture_push_solver_stats(lua_State* L, const Result& r) {
+  lua_pushnumber(L, r.objective);
+  lua_setfield(L, -2, "objective");
+  lua_pushstring(L, nlp_status_name(r.solver_status));
+  lua_setfield(L, -2, "solver_status");
+  lua_pushinteger(L, r.phases);
+  lua_setfield(L, -2, "phases");
+  lua_pushinteger(L, r.iterations);
+  lua_setfield(L, -2, "iterations");
+  lua_pushnumber(L, r.seconds);
+  lua_setfield(L, -2, "seconds");
+}
+
 constexpr const char* kBodyClass = "graspsim.UpperBody";
 constexpr const char* kHandClass = "graspsim.Hand";
 constexpr const char* kWorldClass = "graspsim.World";
@@ -178,16 +193,7 @@ int l_posture_fingers(lua_State* L) {
     lua_setfield(L, -2, "tips");
     lua_pushnumber(L, r.max_residual);
     lua_setfield(L, -2, "max_residual");
-    lua_pushnumber(L, r.objective);
-    lua_setfield(L, -2, "objective");
-    lua_pushstring(L, nlp_status_name(r.solver_status));
-    lua_setfield(L, -2, "solver_status");
-    lua_pushinteger(L, r.phases);
-    lua_setfield(L, -2, "phases");
-    lua_pushinteger(L, r.iterations);
-    lua_setfield(L, -2, "iterations");
-    lua_pushnumber(L, r.seconds);
-    lua_setfield(L, -2, "seconds");
+    posture_push_solver_stats(L, r);
     if (o.obstacle != nullptr) {
       lua_pushnumber(L, r.min_clearance);
       lua_setfield(L, -2, "min_clearance");
@@ -378,16 +384,7 @@ int l_posture_upper_body(lua_State* L) {
     lua_setfield(L, -2, "wrists");
     push_comfort(L, m, r.comfort);
     lua_setfield(L, -2, "comfort");
-    lua_pushnumber(L, r.objective);
-    lua_setfield(L, -2, "objective");
-    lua_pushstring(L, nlp_status_name(r.solver_status));
-    lua_setfield(L, -2, "solver_status");
-    lua_pushinteger(L, r.phases);
-    lua_setfield(L, -2, "phases");
-    lua_pushinteger(L, r.iterations);
-    lua_setfield(L, -2, "iterations");
-    lua_pushnumber(L, r.seconds);
-    lua_setfield(L, -2, "seconds");
+    posture_push_solver_stats(L, r);
     return 1;
   });
 }
