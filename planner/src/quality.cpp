@@ -256,16 +256,22 @@ QualityResult wrench_hull_quality(const std::vector<Eigen::VectorXd>& wrenches,
   return r;
 }
 
-QualityResult grasp_quality(const std::vector<Contact>& contacts,
-                            const QualityOptions& options) {
+QualityResult quality_internal::grasp_quality_with(const std::vector<Contact>& contacts,
+                                                  const QualityOptions& options,
+                                                  const HullQuality& hull) {
   const auto t0 = std::chrono::steady_clock::now();
   const GraspWrenches gw = grasp_wrenches(contacts, options);
-  QualityResult r = wrench_hull_quality(gw.wrenches, options.compute_volume);
+  QualityResult r = hull(gw.wrenches, options.compute_volume);
   r.com = gw.com;
   r.torque_scale = gw.torque_scale;
   r.warnings.insert(r.warnings.begin(), gw.warnings.begin(), gw.warnings.end());
   r.time_ms = elapsed_ms(t0);
   return r;
+}
+
+QualityResult grasp_quality(const std::vector<Contact>& contacts,
+                            const QualityOptions& options) {
+  return quality_internal::grasp_quality_with(contacts, options, wrench_hull_quality);
 }
 
 QualityResult grasp_quality(const std::vector<Contact>& contacts,

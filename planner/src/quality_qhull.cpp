@@ -314,15 +314,7 @@ QualityResult wrench_hull_quality_qhull(const std::vector<Eigen::VectorXd>& wren
 
 QualityResult grasp_quality_qhull(const std::vector<Contact>& contacts,
                                   const QualityOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const GraspWrenches gw = grasp_wrenches(contacts, options);
-  QualityResult r = qhull_quality(gw.wrenches, options.compute_volume);
-  r.com = gw.com;
-  r.torque_scale = gw.torque_scale;
-  r.warnings = gw.warnings;
-  r.time_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return r;
+  return quality_internal::grasp_quality_with(contacts, options, qhull_quality);
 }
 
 bool wrench_hull_volume_qhull(const std::vector<Eigen::VectorXd>& wrenches, double* volume,

@@ -1,8 +1,11 @@
 // Internal: the exact hull-depth solver behind grasp_quality (not a public header).
 #pragma once
 
+#include <graspsim/planner/quality.h>
+
 #include <Eigen/Core>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,5 +41,11 @@ struct DepthResult {
 
 // Points must all have size 3 or all size 6 and be finite (checked by the caller).
 DepthResult hull_depth(const std::vector<Eigen::VectorXd>& points);
+
+// the wrenches of a grasp (grasp_wrenches) handed to a hull evaluator (ours or qhull's), with
+// the grasp's com, torque scale and warnings added to the result and the total time measured
+using HullQuality = std::function<QualityResult(const std::vector<Eigen::VectorXd>&, bool)>;
+QualityResult grasp_quality_with(const std::vector<Contact>& contacts, const QualityOptions& options,
+                                 const HullQuality& hull);
 
 }  // namespace gs::quality_internal
