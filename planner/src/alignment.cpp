@@ -197,7 +197,7 @@ double point_depth(const Queries& object, const BodyPoint& b, const Vector3d& p,
 // what body_depth_bounded learnt about the pose (for the back-off that follows it)
 struct BodyWork {
   std::vector<std::pair<double, int>> pressed;  // (upper bound of the press, point) of the
-                                                // points that can press, deepest bound first
+                                                // points that can press, in no fixed order
   std::vector<double> lower;       // per point: a lower bound of its signed distance
   std::vector<uint8_t> group_far;  // per group: provably not pressing (lower unset)
 };
@@ -232,11 +232,16 @@ double body_depth_bounded(const Queries& object, const HandBody& hand, const Eig
       work->emplace_back(b.radius - sb.lower, i);
     }
   }
-  std::sort(work->begin(), work->end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first > b.first : a.second < b.second;
-  });
+  // in the order of the upper bounds (ties by point), taken from a heap: the loop usually
+  // ends after the first few, and back_off reads the points in any order
+  auto deeper_first = [](const std::pair<double, int>& a, const std::pair<double, int>& b) {
+    return a.first != b.first ? a.first < b.first : a.second > b.second;
+  };
+  std::make_heap(work->begin(), work->end(), deeper_first);
   double worst = 0.0;
-  for (const auto& [ub, i] : *work) {
+  for (auto end = work->end(); end != work->begin(); --end) {
+    std::pop_heap(work->begin(), end, deeper_first);
+    const auto [ub, i] = *(end - 1);
     if (ub <= worst) break;
     // already above accept_below: only a press above stop_above changes the outcome
     if (worst > accept_below && ub <= stop_above) break;
@@ -257,13 +262,19 @@ double body_depth_bounded(const Queries& object, const HandBody& hand, const Eig
   return worst;
 }
 
-// moves X_OH (translation only, up to 2 steps) out of the object along the depth-weighted mean
-// outward normal of the pressed body points until the deepest press is at most half of
-// max_penetration. false when nothing presses, when the presses cancel (the object is pinched
+// moves X_OH (translation only, up to kBackOffSteps steps) out of the object along the
+// depth-weighted mean outward normal of the pressed body points until the deepest press is at
+// most half of max_penetration. false when nothing presses, when the presses cancel (the object is pinched
 // from opposite sides: the shape is too small for it, a translation cannot help) or when a
 // step loses the contact (in_contact(X) false: a later step moves farther out, so it would
 // not come back). pressed: the body points that can press at the given X_OH (as
 // body_depth_bounded leaves them), the first step looks at these only
+// 2 steps: measured with all 16 shapes on the 40 mm sphere and four YCB objects, 3 steps
+// made the power_sphere search on the sphere faster (500 poses accepted of 3,472 tested
+// against 500 of 8,337) but lost alignments on the mug (large_diameter 39 -> 30) and slowed
+// the shapes that find none; 4 steps lost the contact more often (354 of 12,371 on the sphere)
+constexpr int kBackOffSteps = 2;
+
 template <class InContact>
 bool back_off(const Queries& object, const HandBody& hand, const BodyWork& at_start, double max_penetration,
               const InContact& in_contact, Eigen::Isometry3d* X_OH, int* probe) {
@@ -278,7 +289,7 @@ bool back_off(const Queries& object, const HandBody& hand, const BodyWork& at_st
   };
   std::vector<Press> presses;
   double moved_by = 0.0;  // distance from the start pose (a translation)
-  for (int it = 0; it < 2; ++it) {
+  for (int it = 0; it < kBackOffSteps; ++it) {
     Vector3d push = Vector3d::Zero();
     double deepest = 0.0;
     presses.clear();
@@ -320,7 +331,7 @@ bool back_off(const Queries& object, const HandBody& hand, const BodyWork& at_st
     moved_by += t.norm();
     moved = true;
     if (!in_contact(*X_OH)) return false;
-    if (it == 1) {
+    if (it == kBackOffSteps - 1) {
       // the point most likely to press deepest after the last step (to first order):
       // the caller tests it first
       double best = -std::numeric_limits<double>::infinity();

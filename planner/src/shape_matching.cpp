@@ -57,9 +57,17 @@ struct ObjectFeatureIndex::Impl {
   double h = 1.0;  // cell size (scaled units)
   double inv_h = 1.0;
   int dims[3] = {1, 1, 1};
-  std::vector<uint32_t> cell_start;  // size cells + 1
-  std::vector<GridPoint> points;     // sorted by cell
-  std::vector<std::array<float, 6>> boxes;  // per cell: tight bounds of its features (lo, hi)
+  // each cell is cut along its widest axis into bins of about kBin features (one bin for a
+  // sparse cell): on a degenerate object the features crowd a few cells (on a sphere they
+  // all lie on one curve, t1 + t2 = pi, thousands per cell), and the bins, ordered along
+  // the axis with a tight box each, let the search skip most of a crowded cell
+  static constexpr uint32_t kBin = 16;
+  std::vector<uint32_t> cell_bin;  // per cell: its first bin; size cells + 1
+  std::vector<uint8_t> cell_axis;  // per cell: the axis its bins are cut along
+  std::vector<uint32_t> bin_start;  // per bin: its first feature; size bins + 1
+  std::vector<GridPoint> points;    // by cell, in a cell by bin
+  std::vector<std::array<float, 6>> boxes;      // per cell: tight bounds of its features (lo, hi)
+  std::vector<std::array<float, 6>> bin_boxes;  // per bin: the same
   // the FeatureSet is materialised only when features() is called
   mutable std::once_flag features_once;
   mutable FeatureSet features;
@@ -82,24 +90,56 @@ void ObjectFeatureIndex::Impl::nearest(const double q[3], uint16_t* bi, uint16_t
   auto visit = [&](int x, int y, int z) {
     const size_t cell = (static_cast<size_t>(x) * static_cast<size_t>(dims[1]) + static_cast<size_t>(y)) *
                             static_cast<size_t>(dims[2]) + static_cast<size_t>(z);
-    if (cell_start[cell] == cell_start[cell + 1]) return;
-    // skip a cell whose features are all farther than the best so far
-    const std::array<float, 6>& bx = boxes[cell];
-    double b2 = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const double e = std::max({0.0, bx[static_cast<size_t>(k)] - q[k], q[k] - bx[static_cast<size_t>(k) + 3]});
-      b2 += e * e;
-    }
-    if (b2 > best2) return;
-    for (uint32_t i = cell_start[cell]; i < cell_start[cell + 1]; ++i) {
-      const GridPoint& p = points[i];
-      const double a = p.x[0] - q[0], b = p.x[1] - q[1], e = p.x[2] - q[2];
-      const double d2 = a * a + b * b + e * e;
-      const uint32_t key = (static_cast<uint32_t>(p.i) << 16) | p.j;  // enumeration order
-      if (d2 < best2 || (d2 == best2 && key < best)) {
-        best2 = d2;
-        best = key;
+    const uint32_t b0 = cell_bin[cell], nb = cell_bin[cell + 1] - b0;
+    if (bin_start[b0] == bin_start[b0 + nb]) return;
+    // skip a box (cell or bin) whose features are all farther than the best so far
+    auto far = [&](const std::array<float, 6>& bx) {
+      double b2 = 0.0;
+      for (size_t k = 0; k < 3; ++k) {
+        const double e = std::max({0.0, bx[k] - q[k], q[k] - bx[k + 3]});
+        b2 += e * e;
       }
+      return b2 > best2;
+    };
+    if (far(boxes[cell])) return;
+    auto scan = [&](uint32_t bin) {
+      if (bin_start[bin] == bin_start[bin + 1] || far(bin_boxes[bin])) return;
+      for (uint32_t i = bin_start[bin]; i < bin_start[bin + 1]; ++i) {
+        const GridPoint& p = points[i];
+        const double a = p.x[0] - q[0], b = p.x[1] - q[1], e = p.x[2] - q[2];
+        const double d2 = a * a + b * b + e * e;
+        const uint32_t key = (static_cast<uint32_t>(p.i) << 16) | p.j;  // enumeration order
+        if (d2 < best2 || (d2 == best2 && key < best)) {
+          best2 = d2;
+          best = key;
+        }
+      }
+    };
+    if (nb == 1) {
+      scan(b0);
+      return;
+    }
+    // the bins outward from the query's, each way until the gap along the axis alone exceeds
+    // the best distance (the bins' boxes are ordered along it; a tie needs a gap <= best, so
+    // nothing equal is skipped)
+    const size_t ax = cell_axis[cell];
+    const double qa = q[ax];
+    const double lo_a = boxes[cell][ax], w = (static_cast<double>(boxes[cell][ax + 3]) - lo_a) / nb;
+    const double t = (qa - lo_a) / w;
+    const uint32_t kq = t <= 0.0 ? 0 : (t >= nb - 1 ? nb - 1 : static_cast<uint32_t>(t));
+    for (uint32_t k = kq; k < nb; ++k) {
+      const uint32_t bin = b0 + k;
+      if (bin_start[bin] == bin_start[bin + 1]) continue;
+      const double g = bin_boxes[bin][ax] - qa;
+      if (g > 0.0 && g * g > best2) break;
+      scan(bin);
+    }
+    for (uint32_t k = kq; k > 0;) {
+      const uint32_t bin = b0 + --k;
+      if (bin_start[bin] == bin_start[bin + 1]) continue;
+      const double g = qa - bin_boxes[bin][ax + 3];
+      if (g > 0.0 && g * g > best2) break;
+      scan(bin);
     }
   };
   for (int r = 0;; ++r) {
@@ -194,7 +234,9 @@ ObjectFeatureIndex::ObjectFeatureIndex(const std::vector<SurfaceSample>& samples
   // third of the time; nearest() re-evaluates the feature it finds exactly
   std::unique_ptr<GridPoint[]> raw(new GridPoint[count]);
   std::unique_ptr<uint32_t[]> cell_of_point(new uint32_t[count]);
-  m.cell_start.assign(cells + 1, 0);
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<uint32_t> count_of_cell(cells, 0);
+  m.boxes.assign(cells, {inf, inf, inf, -inf, -inf, -inf});
   size_t at = 0;
   for (int i = 0; i < n - 1; ++i) {
     const SurfaceSample& a = samples[static_cast<size_t>(i)];
@@ -216,18 +258,51 @@ ObjectFeatureIndex::ObjectFeatureIndex(const std::vector<SurfaceSample>& samples
                         static_cast<size_t>(m.cell_of(g.x[1], 1))) * static_cast<size_t>(m.dims[2]) +
                        static_cast<size_t>(m.cell_of(g.x[2], 2));
       cell_of_point[at] = static_cast<uint32_t>(c);
-      ++m.cell_start[c + 1];
+      ++count_of_cell[c];
+      std::array<float, 6>& bx = m.boxes[c];
+      for (size_t k = 0; k < 3; ++k) {
+        bx[k] = std::min(bx[k], g.x[k]);
+        bx[k + 3] = std::max(bx[k + 3], g.x[k]);
+      }
     }
   }
-  for (size_t c = 0; c < cells; ++c) m.cell_start[c + 1] += m.cell_start[c];
-  m.points.resize(count);  // (value-initialised once; a scatter follows)
-  std::vector<uint32_t> fill(m.cell_start.begin(), m.cell_start.end() - 1);
-  for (size_t i = 0; i < count; ++i) m.points[fill[cell_of_point[i]]++] = raw[i];
-  const float inf = std::numeric_limits<float>::infinity();
-  m.boxes.assign(cells, {inf, inf, inf, -inf, -inf, -inf});
+  // the bins of each cell: along its widest axis, equal widths
+  m.cell_bin.assign(cells + 1, 0);
+  m.cell_axis.assign(cells, 0);
   for (size_t c = 0; c < cells; ++c) {
-    std::array<float, 6>& bx = m.boxes[c];
-    for (uint32_t i = m.cell_start[c]; i < m.cell_start[c + 1]; ++i) {
+    const std::array<float, 6>& bx = m.boxes[c];
+    uint8_t ax = 0;
+    for (uint8_t k = 1; k < 3; ++k) {
+      if (bx[k + 3] - bx[k] > bx[ax + 3] - bx[ax]) ax = k;
+    }
+    m.cell_axis[c] = ax;
+    const uint32_t nb = count_of_cell[c] > 2 * Impl::kBin && bx[ax + 3] > bx[ax] ? count_of_cell[c] / Impl::kBin : 1;
+    m.cell_bin[c + 1] = m.cell_bin[c] + nb;
+  }
+  // each feature's bin (the same arithmetic as the search's), then a counting sort by bin
+  const uint32_t bins = m.cell_bin[cells];
+  m.bin_start.assign(static_cast<size_t>(bins) + 1, 0);
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t c = cell_of_point[i];
+    const uint32_t b0 = m.cell_bin[c], nb = m.cell_bin[c + 1] - b0;
+    uint32_t k = 0;
+    if (nb > 1) {
+      const size_t ax = m.cell_axis[c];
+      const double lo_a = m.boxes[c][ax], w = (static_cast<double>(m.boxes[c][ax + 3]) - lo_a) / nb;
+      const double t = (raw[i].x[ax] - lo_a) / w;
+      k = t <= 0.0 ? 0 : (t >= nb - 1 ? nb - 1 : static_cast<uint32_t>(t));
+    }
+    cell_of_point[i] = b0 + k;  // now the bin
+    ++m.bin_start[b0 + k + 1];
+  }
+  for (uint32_t b = 0; b < bins; ++b) m.bin_start[b + 1] += m.bin_start[b];
+  m.points.resize(count);  // (value-initialised once; a scatter follows)
+  std::vector<uint32_t> fill(m.bin_start.begin(), m.bin_start.end() - 1);
+  for (size_t i = 0; i < count; ++i) m.points[fill[cell_of_point[i]]++] = raw[i];
+  m.bin_boxes.assign(bins, {inf, inf, inf, -inf, -inf, -inf});
+  for (uint32_t b = 0; b < bins; ++b) {
+    std::array<float, 6>& bx = m.bin_boxes[b];
+    for (uint32_t i = m.bin_start[b]; i < m.bin_start[b + 1]; ++i) {
       for (size_t k = 0; k < 3; ++k) {
         bx[k] = std::min(bx[k], m.points[i].x[k]);
         bx[k + 3] = std::max(bx[k + 3], m.points[i].x[k]);

@@ -111,6 +111,32 @@ TEST(ShapeMatching, NearestFeatureMatchesBruteForceEverywhere) {
   }
 }
 
+// on a sphere every feature lies on one curve (t1 + t2 = pi), so a few grid cells hold
+// thousands of features and the search goes through their bins: still the exact nearest, for
+// queries near the curve, far from it and outside the feature range
+TEST(ShapeMatching, NearestFeatureIsExactInCrowdedCells) {
+  std::mt19937_64 rng(11);
+  const ObjectFeatureIndex idx(sample_surface(make_sphere(0.04, 3), 1000, rng));
+  const auto& f = idx.features().f;
+  std::uniform_real_distribution<double> d(0.0, 0.09), a(0.0, 3.2);
+  std::vector<Vector3d> queries;
+  for (int k = 0; k < 30; ++k) queries.emplace_back(d(rng), a(rng), a(rng));
+  for (int k = 0; k < 10; ++k) {
+    // on the curve and next to it
+    const Vector3d g = f[static_cast<size_t>(rng() % f.size())];
+    queries.push_back(g);
+    queries.push_back(g + Vector3d(1e-4, 1e-3, -2e-3));
+  }
+  queries.emplace_back(0.3, 0.1, 0.1);
+  for (const Vector3d& q : queries) {
+    double best = 1e300;
+    for (const auto& g : f) best = std::min(best, feature_difference(q, g));
+    const double got = idx.nearest(q);
+    EXPECT_NEAR(got, best, 1e-5) << "q " << q.transpose();
+    EXPECT_GE(got, best - 1e-12);
+  }
+}
+
 TEST(ShapeMatching, BadOptionsAreInputErrors) {
   std::mt19937_64 rng(2);
   const ObjectFeatureIndex idx(sample_surface(make_sphere(0.03), 50, rng));
