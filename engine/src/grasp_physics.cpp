@@ -302,18 +302,51 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
     if (!options.fingers[f] || ch.joints.empty()) continue;
     std::vector<bool> active(ch.joints.size(), true);
     std::vector<bool> touched(n, false);
-    // links that already touch or penetrate at the start (exact signed gaps)
-    forward_kinematics(model.tree, q, &st);
-    for (int l : ch.links) {
-      const double g = gm.gap(st, l, true);
-      if (g <= tol) touched[l] = true;
-      if (g < -tol) {
-        std::ostringstream os;
-        os << "link " << model.tree.joints[l].name << " (" << model.labels[l] << ") penetrates the object by "
-           << -g * 1000.0 << " mm at the start posture";
-        out.warnings.push_back(os.str());
+    // a finger whose links penetrate at the start (the database shape on an object a little
+    // larger than the one it was made for) first opens, in the coupling ratios and in steps
+    // of max_step_deg / 2, until none of its links penetrates by more than the touch
+    // tolerance or its joints reach their lower limits: the physics must not start from an
+    // overlap (it throws the object out, docs/physics.md). exact signed gaps
+    auto deepest = [&]() {
+      forward_kinematics(model.tree, q, &st);
+      double worst = 0.0;
+      int worst_link = -1;
+      for (int l : ch.links) {
+        const double g = gm.gap(st, l, true);
+        if (-g > worst) {
+          worst = -g;
+          worst_link = l;
+        }
       }
+      return std::make_pair(worst, worst_link);
+    };
+    const auto [pen0, link0] = deepest();
+    if (pen0 > tol) {
+      double opened = 0.0;
+      double pen = pen0;
+      for (int it = 0; it < options.max_iterations && pen > tol; ++it) {
+        bool moved = false;
+        for (size_t k = 0; k < ch.joints.size(); ++k) {
+          const int j = ch.joints[k];
+          const double before = q[j];
+          q[j] = std::max(model.tree.joints[j].lower, q[j] - ch.ratio[k] * 0.5 * options.max_step_deg * kDeg);
+          moved = moved || q[j] < before;
+        }
+        if (!moved) break;
+        opened += 0.5 * options.max_step_deg;
+        pen = deepest().first;
+      }
+      std::ostringstream os;
+      os << "link " << model.tree.joints[link0].name << " (" << model.labels[link0] << ") penetrates the object by "
+         << pen0 * 1000.0 << " mm at the start posture: the " << finger_name(static_cast<Finger>(f))
+         << " opened by " << opened << " deg of its closing parameter";
+      if (pen > tol) os << ", still " << pen * 1000.0 << " mm in";
+      out.warnings.push_back(os.str());
     }
+    // links that already touch at the start (exact signed gaps)
+    forward_kinematics(model.tree, q, &st);
+    for (int l : ch.links)
+      if (gm.gap(st, l, true) <= tol) touched[l] = true;
     for (int it = 0; it < options.max_iterations; ++it) {
       // a joint stops when its link or a link beyond it touches, or at its upper limit
       for (size_t k = 0; k < ch.joints.size(); ++k) {

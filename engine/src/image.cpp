@@ -92,6 +92,9 @@ void write_png(const Image& image, const std::string& path) {
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGBA;
+  // libpng's fast write (its zlib's fast level and simple filters): the compression took half
+  // of a plan's picture time (perf, the YCB mug: zlib + libpng 12% of the whole run)
+  png.flags = PNG_IMAGE_FLAG_FAST;
   const int ok = png_image_write_to_stdio(&png, file, 0, image.rgba.data(),
                                           static_cast<png_int_32>(image.width) * 4, nullptr);
   const std::string png_message = png.message;

@@ -280,7 +280,10 @@ M.refine_defaults = {
   reach = 0.02,       -- m: fingertips farther than this from the surface get no target
   collision = true,   -- keep the sensor spheres outside the object
   accept = 0.003,     -- m: keep the refined posture when its worst residual is below this
-  max_iterations = 300,
+  -- Ipopt iterations per phase: the refinements that succeed on the YCB mug, hammer, tennis
+  -- ball and drill take 59-67 in all; the ones that fail ran 300 + 300 (1 s each on the mug)
+  -- to the same outcome (measured 2026-12-12: same statuses and adoptions with 100)
+  max_iterations = 100,
 }
 
 -- targets: {thumb = p_O, ...} in the object frame, or nil: the system picks, for each fingertip

@@ -384,8 +384,8 @@ void expect_power_grasp_holds(const AlignedGrasp& g) {
   ASSERT_TRUE(g.aligned) << g.mesh.name << ": no alignment";
   EXPECT_GE(g.closed.touching_links, 6) << g.mesh.name;
   // the aligned shape may start pressed up to the alignment's 6 mm into the object (soft
-  // tissue); closing adds nothing to that
-  EXPECT_LT(g.closed.max_penetration, AlignmentOptions{}.max_penetration + 1e-4);
+  // tissue); closing opens such fingers first, so no phalanx ends inside
+  EXPECT_LT(g.closed.max_penetration, CloseOptions{}.touch_tolerance + 1e-6);
   const HoldResult h = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts,
                                  gravity_only());
   EXPECT_TRUE(h.settled) << g.mesh.name << " settle " << h.settle_translation * 1000 << " mm";
@@ -397,6 +397,32 @@ void expect_power_grasp_holds(const AlignedGrasp& g) {
 
 TEST(GraspPhysics, PlannerWrapOfA20mmCylinderHolds) {
   expect_power_grasp_holds(AlignedGrasp(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter"));
+}
+
+// a hand shape made for a smaller object starts with its fingers inside: closing first opens
+// each such finger until it is out, then closes it onto the surface (the physics must not
+// start from an overlap: on the YCB mug such a start threw the object out before the test)
+TEST(GraspPhysics, FingersThatStartInsideOpenBeforeTheyClose) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  // 20 deg more flexion of the closing joints (MCP, PIP, DIP, IP): the fingers press in
+  Eigen::VectorXd q_in = g.closed.q;
+  for (int j = 0; j < g.model.num_joints(); ++j) {
+    const std::string& l = g.model.labels[j];
+    if (l.find("cmc") == std::string::npos && l.find("flexion") != std::string::npos) q_in[j] += 20.0 * kDeg;
+  }
+  q_in = g.model.clamp(q_in);
+  World world;
+  const int hand = world.add_hand(g.model, g.X_WH);
+  const int obj = world.add_object(g.mesh);
+  world.set_hand_posture(hand, q_in);
+  ASSERT_GT(world_penetration(world, hand, obj).max_depth, 0.004);
+  const ClosedGrasp c = close_hand(world, hand, obj, q_in);
+  int opened = 0;
+  for (const std::string& w : c.warnings) opened += w.find("opened by") != std::string::npos;
+  EXPECT_GE(opened, 3);
+  EXPECT_LT(c.max_penetration, CloseOptions{}.touch_tolerance + 1e-6);
+  EXPECT_GE(c.touching_links, 6);
 }
 
 TEST(GraspPhysics, PlannerWrapOfTheHammerHandleHolds) {
