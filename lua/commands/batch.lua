@@ -7,7 +7,8 @@
 -- default 1; relative paths are relative to the list file; `#` starts a comment), or a
 -- directory (every .obj, .stl and .off file in it, scale 1).
 -- Each object runs `graspsim plan` in its own process (Ipopt here is not thread-safe), N at a
--- time (default: the number of processors), with its report in DIR/objects/<index>_<name>/.
+-- time (default: the number of processors), largest mesh file first, with its report in
+-- DIR/objects/<index>_<name>/.
 -- As each object finishes, one JSON line is appended to DIR/results.jsonl (with --shard I/N:
 -- DIR/results-<I>-of-<N>.jsonl): {index, object, scale, status ("ok" | "no_grasp" |
 -- "failed"), exit_code, message, best candidate, seconds, report}. A rerun skips the objects
@@ -107,6 +108,22 @@ for _, o in ipairs(objects) do
     if st == nil or (st == "failed" and opt.retry_failed) then todo[#todo + 1] = o else skipped = skipped + 1 end
   end
 end
+-- the largest meshes first (file size, a proxy of the triangle count that drives a plan's
+-- time; ties in list order): started last, a large object would run alone at the end while the
+-- other processes idle (longest-processing-time-first order). the result lines carry the
+-- list index, so their order does not matter
+local function file_size(path)
+  local f = io.open(path, "rb")
+  if not f then return 0 end
+  local n = f:seek("end") or 0
+  f:close()
+  return n
+end
+for _, o in ipairs(todo) do o.bytes = file_size(o.path) end
+table.sort(todo, function(a, b)
+  if a.bytes ~= b.bytes then return a.bytes > b.bytes end
+  return a.index < b.index
+end)
 io.stderr:write(("batch: %d objects in %s, shard %d/%d: %d to run, %d already done; %d processes\n")
   :format(#objects, list_path, shard_i, shard_n, #todo, skipped, math.min(jobs, #todo)))
 

@@ -50,6 +50,12 @@ run --shard 0/2
 run --shard 1/2
 [ "$(grep -c '"index":[24],' "$out/b/results-1-of-2.jsonl")" -eq 2 ] || fail "shard 1/2 took the wrong objects"
 
+# the largest mesh file runs first (one process: results in start order), whatever the list order
+printf 'bad_nan.obj\ncube.obj 0.05\n' >"$out/order.txt"
+cp "$data/bad_nan.obj" "$data/cube.obj" "$out/" 2>/dev/null
+"$exe" batch "$out/order.txt" --out "$out/o" --jobs 1 --hold none --no-images --count 300 >"$out/stdout" 2>"$out/stderr"
+[ "$(head -n 1 "$out/o/results.jsonl" | grep -c '"index":2,')" -eq 1 ] || fail "the larger cube.obj did not run first: $(cat "$out/o/results.jsonl")"
+
 # bad lists and options
 "$exe" batch "$out/nolist.txt" >"$out/stdout" 2>"$out/stderr"; rc=$?
 [ "$rc" -eq 2 ] && grep -qF "nolist.txt" "$out/stderr" || fail "missing list: exit $rc, $(cat "$out/stderr")"
