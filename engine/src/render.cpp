@@ -206,6 +206,9 @@ void check_camera(const Camera& camera, const char* fn) {
   if (!std::isfinite(camera.fov_y_deg) || camera.fov_y_deg <= 0.0 || camera.fov_y_deg >= 180.0) {
     throw InputError(f + ": camera fov_y_deg must be in (0, 180), got " + fmt(camera.fov_y_deg));
   }
+  if (!std::isfinite(camera.near_m) || camera.near_m < 0.0) {
+    throw InputError(f + ": camera near_m must be finite and >= 0, got " + fmt(camera.near_m));
+  }
   if (!camera.eye_W.allFinite() || !camera.target_W.allFinite() || !camera.up_W.allFinite()) {
     throw InputError(f + ": camera eye/target/up not finite: eye " + fmt(camera.eye_W) +
                      ", target " + fmt(camera.target_W) + ", up " + fmt(camera.up_W));
@@ -475,6 +478,10 @@ Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions
     // 1e-4 keeps the 24-bit depth buffer resolution reasonable when z_min <= 0
     z_far = z_max * 1.02 + 1e-6;
     z_near = std::max({z_min * 0.98, z_far * 1e-4, 1e-7});
+  }
+  if (camera.near_m > 0.0) {
+    z_near = std::max(z_near, camera.near_m);
+    z_far = std::max(z_far, 2.0 * z_near);
   }
   const double top = z_near * std::tan(camera.fov_y_deg * std::numbers::pi / 360.0);
   const double right = top * camera.width_px / camera.height_px;

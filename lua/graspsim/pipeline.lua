@@ -466,9 +466,12 @@ function M.render(ctx, object, cand, path, opts)
     -- and from beyond the fingertips (hand x is distal), so that the forearm points away
     local hview = la.unit(la.add(la.add(la.scale(la.axis(cand.X_WH, 3), -1), la.axis(cand.X_WH, 2), -0.6 * side),
       la.axis(cand.X_WH, 1), -0.7))
+    -- nothing nearer than 30 cm is drawn: the hand reaches 10-15 cm towards the eye, and a
+    -- torso between the eye and the hand (a hand held in front of the belly) is cut away
+    -- instead of filling the picture
     local p_hand = la.apply(cand.X_WH, { 0.06, 0, -0.02 })
     ok, err = world:render(hand_png, { width = o.width, height = o.height, eye = la.add(p_hand, hview, -0.45),
-      target = p_hand, up = la.axis(cand.X_WH, 1) })
+      target = p_hand, up = la.axis(cand.X_WH, 1), near = 0.3 })
     if ok and compose then
       ok, err = graspsim.image.contact_sheet(path, { body_png, hand_png }, { "upper body", "hand" }, 2)
     end

@@ -288,7 +288,8 @@ int l_align(lua_State* L) {
     const LuaObject& o = obj_check(L, 2);
     const int g = grasp_index(L, d, 3);
     check_options(L, 4, {"epsilon_d", "distance_threshold", "normal_tolerance_deg", "refine", "reject_penetration",
-                         "max_penetration", "max_triangles", "max_alignments"});
+                         "max_penetration", "max_triangles", "max_alignments", "max_per_anchor",
+                         "use_distance_grid"});
     AlignmentOptions ao;
     ao.epsilon_d = opt_number(L, 4, "epsilon_d", ao.epsilon_d);
     ao.distance_threshold = opt_number(L, 4, "distance_threshold", ao.distance_threshold);
@@ -298,6 +299,8 @@ int l_align(lua_State* L) {
     ao.max_penetration = opt_number(L, 4, "max_penetration", ao.max_penetration);
     ao.max_triangles = static_cast<int>(opt_integer(L, 4, "max_triangles", ao.max_triangles));
     ao.max_alignments = static_cast<int>(opt_integer(L, 4, "max_alignments", ao.max_alignments));
+    ao.max_per_anchor = static_cast<int>(opt_integer(L, 4, "max_per_anchor", ao.max_per_anchor));
+    ao.use_distance_grid = opt_boolean(L, 4, "use_distance_grid", ao.use_distance_grid);
     const AlignmentResult r = align_grasp(d.db.grasps[static_cast<size_t>(g)], d.hand, o.samples, *o.distance, ao);
     lua_createtable(L, 0, 5);
     lua_createtable(L, static_cast<int>(r.alignments.size()), 0);

@@ -143,7 +143,8 @@ std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
       "ramp_time", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
       "force_ramps", "torque_ramps", "weakest_direction", "decompose", "time_step", "solver_iterations",      \
       "contact_stiffness", "contact_damping", "torsional_friction", "rolling_friction", "hand_density",          \
-      "stop_at_rest", "solver_residual"
+      "stop_at_rest", "solver_residual", "torque_ramp_time", "warm_start_factor", "friction_warm_start",       \
+      "one_sided_motors", "threads"
 
 CloseOptions phys_close_options(lua_State* L, int arg) {
   CloseOptions o;
@@ -183,6 +184,11 @@ HoldOptions phys_hold_options(lua_State* L, int arg) {
   o.hand_density = opt_number(L, arg, "hand_density", o.hand_density);
   o.stop_at_rest = opt_boolean(L, arg, "stop_at_rest", o.stop_at_rest);
   o.solver_residual = opt_number(L, arg, "solver_residual", o.solver_residual);
+  o.torque_ramp_time = opt_number(L, arg, "torque_ramp_time", o.torque_ramp_time);
+  o.warm_start_factor = opt_number(L, arg, "warm_start_factor", o.warm_start_factor);
+  o.friction_warm_start = opt_number(L, arg, "friction_warm_start", o.friction_warm_start);
+  o.one_sided_motors = opt_boolean(L, arg, "one_sided_motors", o.one_sided_motors);
+  o.threads = static_cast<int>(opt_integer(L, arg, "threads", o.threads));
   return o;
 }
 

@@ -112,11 +112,12 @@ void push_tip(lua_State* L, const FingertipResult& t) {
 //   of one or two of those; targets: {thumb = p, index = p, ...} (first hand) or an array of
 //   {finger = "thumb", p = {x, y, z}, hand = 1}; options: pose (X_WH for a bare Hand), tolerance,
 //   workspace_check, coupling, coupling_ratio, object (graspsim.Mesh), object_pose, clearance,
-//   tip_sensor_shrink, max_iterations
+//   tip_sensor_shrink, sensors_inside_capsules, max_iterations
 int l_posture_fingers(lua_State* L) {
   return guarded(L, [&] {
     check_options(L, 3, {"pose", "tolerance", "workspace_check", "coupling", "coupling_ratio",
-                         "object", "object_pose", "clearance", "tip_sensor_shrink", "max_iterations"});
+                         "object", "object_pose", "clearance", "tip_sensor_shrink", "sensors_inside_capsules",
+                         "max_iterations"});
     const Eigen::Isometry3d pose = opt_transform(L, 3, "pose", Eigen::Isometry3d::Identity());
     std::vector<PostureHand> hands;
     if (lua_istable(L, 1) && lua_rawlen(L, 1) > 0) {
@@ -163,6 +164,7 @@ int l_posture_fingers(lua_State* L) {
     o.coupling_ratio = opt_number(L, 3, "coupling_ratio", o.coupling_ratio);
     o.clearance = opt_number(L, 3, "clearance", o.clearance);
     o.tip_sensor_shrink = opt_number(L, 3, "tip_sensor_shrink", o.tip_sensor_shrink);
+    o.sensors_inside_capsules = opt_boolean(L, 3, "sensors_inside_capsules", o.sensors_inside_capsules);
     o.max_iterations = static_cast<int>(opt_integer(L, 3, "max_iterations", o.max_iterations));
     std::optional<MeshDistance> dist;
     if (has_option(L, 3, "object")) {

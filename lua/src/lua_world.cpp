@@ -139,13 +139,14 @@ int m_world_step(lua_State* L) {
   });
 }
 
-// world:render(path, {width, height, fov_deg, view, up, eye, target, sensors, samples, frames})
+// world:render(path, {width, height, fov_deg, view, up, eye, target, near, sensors, samples, frames})
+// (near, m, with eye/target: nothing nearer to the eye is drawn)
 // writes a PNG atomically; returns true or nil, message (for an unwritable path)
 int m_world_render(lua_State* L) {
   return fallible(L, [&] {
     World& w = world_check(L);
     const std::string path = check_string(L, 2);
-    check_options(L, 3, {"width", "height", "fov_deg", "view", "up", "eye", "target", "sensors",
+    check_options(L, 3, {"width", "height", "fov_deg", "view", "up", "eye", "target", "near", "sensors",
                          "samples", "frames"});
     WorldRenderOptions o;
     o.width_px = static_cast<int>(opt_integer(L, 3, "width", o.width_px));
@@ -161,6 +162,7 @@ int m_world_render(lua_State* L) {
       c.fov_y_deg = o.fov_y_deg;
       c.width_px = o.width_px;
       c.height_px = o.height_px;
+      c.near_m = opt_number(L, 3, "near", 0.0);
       o.camera = c;
     }
     o.hand.show_sensors = opt_boolean(L, 3, "sensors", false);

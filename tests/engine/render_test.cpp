@@ -197,6 +197,25 @@ TEST(RenderTest, DepthTestHidesBoxBehindSphere) {
   EXPECT_TRUE(greenish(front.pixel(80, 60)));
 }
 
+// a near plane set on the camera cuts away what lies between the eye and the target (the
+// planner's hand close-ups look past the torso this way); a negative one is refused
+TEST(RenderTest, NearPlaneCutsAwayAnOccluderInFront) {
+  Scene scene;
+  scene.background = kBlueBg;
+  scene.spheres.push_back({Eigen::Vector3d::Zero(), 0.1, kRed});
+  ScenePrimitiveBox box;  // 0.7 m in front of the sphere, 0.3 m from the eye
+  box.X_WB.translation() = Eigen::Vector3d(0.0, -0.7, 0.0);
+  box.half_extents = {0.05, 0.01, 0.05};
+  box.color = kGreen;
+  scene.boxes.push_back(box);
+  Camera camera = front_camera();
+  EXPECT_TRUE(greenish(render_scene(scene, camera, plain()).pixel(80, 60)));
+  camera.near_m = 0.5;
+  EXPECT_TRUE(reddish(render_scene(scene, camera, plain()).pixel(80, 60)));
+  camera.near_m = -0.1;
+  EXPECT_THROW(render_scene(scene, camera, plain()), InputError);
+}
+
 TEST(RenderTest, CapsuleAlongXIsWiderThanTall) {
   Scene scene;
   scene.capsules.push_back({Eigen::Vector3d(-0.15, 0, 0), Eigen::Vector3d(0.15, 0, 0), 0.04, kRed});

@@ -31,22 +31,30 @@ TEST(LuaGrasp, RankAlignAndClusterOnASphere) {
     -- same seed, same result
     local c2 = graspsim.grasp.cluster(r.alignments, { k = 2, seed = 1 })
     assert(c2.groups[1].medoid == c.groups[1].medoid)
+    -- the options of the C++ API: one pose per object sample still finds poses, and the
+    -- exact-only baseline (no distance grid) finds as many as the grid
+    local capped = graspsim.grasp.align(db, obj, "power_sphere", { distance_threshold = 0.010, max_alignments = 60,
+      max_per_anchor = 1 })
+    assert(#capped.alignments > 0, "max_per_anchor = 1")
+    local exact = graspsim.grasp.align(db, obj, "power_sphere", { distance_threshold = 0.010, max_alignments = 60,
+      use_distance_grid = false })
+    assert(#exact.alignments == #r.alignments, ("grid %d, exact %d"):format(#r.alignments, #exact.alignments))
   )");
 }
 
 TEST(LuaGrasp, BadInputIsAnError) {
-  lua_test_error(R"(
+  // each call after the same preamble: the error names the bad input
+  const std::string preamble = R"(
     local hand = graspsim.hand.load{}
     local db = assert(graspsim.grasp.load_database(hand))
     local obj = graspsim.grasp.object(graspsim.mesh.sphere{ radius = 0.04 }, { count = 100 })
-    graspsim.grasp.align(db, obj, "no_such_grasp")
-  )", "no_such_grasp");
-  lua_test_error(R"(
-    local hand = graspsim.hand.load{}
-    local db = assert(graspsim.grasp.load_database(hand))
-    local obj = graspsim.grasp.object(graspsim.mesh.sphere{ radius = 0.04 }, { count = 100 })
-    graspsim.grasp.align(db, obj, "power_sphere", { distance_threshold = -1 })
-  )", "distance_threshold");
+  )";
+  for (const auto& [call, needle] : std::vector<std::pair<std::string, std::string>>{
+           {R"(graspsim.grasp.align(db, obj, "no_such_grasp"))", "no_such_grasp"},
+           {R"(graspsim.grasp.align(db, obj, "power_sphere", { distance_threshold = -1 }))", "distance_threshold"},
+           {R"(graspsim.grasp.align(db, obj, "power_sphere", { max_per_anchor = -2 }))", "max_per_anchor"}}) {
+    lua_test_error(preamble + call, needle);
+  }
 }
 
 }  // namespace

@@ -42,6 +42,21 @@ TEST(LuaWorld, BuildsStepsAndRendersAHandWithAnObject) {
   EXPECT_NE(report.find("binding_test.lua:6"), std::string::npos) << report;
   lua_test_error("graspsim.world.new{ time_step = 0 }", "time_step");
   lua_test_error("local w = graspsim.world.new{}; w:set_posture(3, {})", "hand id");
+  // the hold test's speed options reach C++ and are validated there; a render's near plane too
+  lua_test_error(R"(
+    local h = graspsim.hand.load{}
+    graspsim.physics.hold(h, graspsim.mesh.sphere{ radius = 0.03 }, h:posture("neutral"), { threads = 0 })
+  )", "threads");
+  lua_test_error(R"(
+    local h = graspsim.hand.load{}
+    graspsim.physics.hold(h, graspsim.mesh.sphere{ radius = 0.03 }, h:posture("neutral"), { friction_warm_start = 2 })
+  )", "friction_warm_start");
+  lua_test_ok(R"(
+    local w = graspsim.world.new{}
+    w:add_hand(graspsim.hand.load{})
+    local ok, msg = w:render(os.tmpname() .. ".png", { eye = {0, -1, 0}, target = {0, 0, 0}, near = -1 })
+    assert(ok == nil and msg:find("near_m must be finite and >= 0, got %-1"), tostring(msg))
+  )");
 }
 
 }  // namespace

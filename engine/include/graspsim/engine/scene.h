@@ -74,6 +74,9 @@ struct Camera {
   double fov_y_deg = 35.0;  // vertical field of view, degrees (the user's unit)
   int width_px = 800;
   int height_px = 600;
+  // m: nothing nearer to the eye than this is drawn (0: the near plane fits the scene). a
+  // close-up uses it to see past a body between the eye and what it looks at
+  double near_m = 0.0;
 };
 
 }  // namespace gs
