@@ -318,6 +318,10 @@ bool back_off(const Queries& object, const HandBody& hand, const BodyWork& at_st
         for (int i = g.first; i < g.first + g.count; ++i) {
           const double r = body[static_cast<size_t>(i)].radius;
           if (!at_start.group_far[gi] && at_start.lower[static_cast<size_t>(i)] >= r + moved_by) continue;
+          // the grid's lower bound proves it does not press (then add() would find no press
+          // either: its surface point is no nearer than the surface): one lookup instead of a
+          // closest point
+          if (object.signed_distance_bounds(*X_OH * body[static_cast<size_t>(i)].p_H, true).lower >= r) continue;
           add(i);
         }
       }
