@@ -231,7 +231,11 @@ end
 -- upper body (thesis Ch. 3-4): reach the wrist pose; reject or rank down awkward postures
 
 M.upper_body_defaults = {
-  objective = "displacement",  -- or "discomfort" (REFERENCE.md s3)
+  -- "discomfort" (REFERENCE.md s3, the Iowa group's measure: joint displacement plus penalties
+  -- in the last 10% of each range) or "displacement". discomfort by default: on the YCB hammer
+  -- and tennis ball it made all 4 planned candidates comfortable (2 of 4 with displacement) at
+  -- about the same plan time (it starts from the displacement optimum)
+  objective = "discomfort",
   min_comfort = 0.0,           -- candidates whose comfort score is below this are rejected
   -- a posture with a joint within 10% of its range of a limit is "awkward": ranked after the
   -- comfortable ones, or rejected when this is true (Fig. 4.7 right)
@@ -504,7 +508,7 @@ M.plan_defaults = {
   progress = false,       -- a function(message) called as stages start (e.g. to stderr)
   epsilon_d = 0.006, distance_threshold = 0.008,
   relax_threshold = 1.25, -- the second pass's factor on distance_threshold (false: no second pass)
-  objective = "displacement", reject_uncomfortable = false,
+  objective = "discomfort", reject_uncomfortable = false,
   reach_min_cos = 0.0,    -- the reach prior (M.reach_filter); false: off
 }
 

@@ -639,6 +639,16 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
     Eigen::VectorXd best;
     double best_f = std::numeric_limits<double>::infinity();
     run(x0, &best, &best_f);
+    // the discomfort measure from the joint-displacement optimum (cheap: it reaches the
+    // wrist, and the stiff limit penalties then only push joints out of the last 10% of
+    // their ranges) before the spread starts
+    if (best.size() == 0 && options.objective == BodyObjective::kDiscomfort) {
+      UpperBodyOptions od = options;
+      od.objective = BodyObjective::kDisplacement;
+      const UpperBodyResult rd = predict_upper_body_posture(model, targets, od);
+      out.iterations += rd.iterations;
+      if (rd.status == UpperBodyStatus::kSolved) run(rd.q, &best, &best_f);
+    }
     if (best.size() == 0) {
       for (const Eigen::VectorXd& s : spread) {
         run(s, &best, &best_f);
