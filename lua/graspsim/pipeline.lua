@@ -286,8 +286,9 @@ M.refine_defaults = {
   accept = 0.003,     -- m: keep the refined posture when its worst residual is below this
   -- Ipopt iterations per phase: the refinements that succeed on the YCB mug, hammer, tennis
   -- ball and drill take 59-67 in all; the ones that fail ran 300 + 300 (1 s each on the mug)
-  -- to the same outcome (measured 2026-12-12: same statuses and adoptions with 100)
-  max_iterations = 100,
+  -- to the same outcome (measured 2026-12-12 on the 12 wrist poses of each: the same statuses
+  -- and adoptions with 100 and with 40)
+  max_iterations = 40,
 }
 
 -- targets: {thumb = p_O, ...} in the object frame, or nil: the system picks, for each fingertip
