@@ -1,7 +1,8 @@
 // Benchmark of the physics check (issue 6, items 5 and 7) on grasps made the way the planner
 // makes them (lua/graspsim/pipeline.lua): the database hand shape aligned on the object's
 // sampled surface (alignment.h), the alignments clustered (clustering.h) and each group's
-// medoid taken as a wrist pose X_OH; then close_hand from the shape's posture and hold_test.
+// medoid taken as a wrist pose X_OH; then close_hand from the alignment's posture (the shape's,
+// with pressing fingers opened) and hold_test.
 // Per grasp the full hold test (6 gravity directions + 12 ramps + the weakest direction) and
 // the gravity-only protocol (what the planner runs by default) are timed, wall and process CPU
 // (issue 6 item 7: full test <= 2 s wall per grasp, median); then the Spearman rank
@@ -193,7 +194,8 @@ int main(int argc, char** argv) {
         gs::World world;
         const int hand = world.add_hand(model, X_WH);
         const int obj = world.add_object(c.mesh, gs::ObjectOptions{});
-        const gs::ClosedGrasp closed = gs::close_hand(world, hand, obj, g.q);
+        const gs::ClosedGrasp closed =
+            gs::close_hand(world, hand, obj, al.alignments[static_cast<size_t>(cl.groups[k].medoid)].q);
         Row r;
         r.close_ms = ms_since(t0);
         const std::clock_t c0 = std::clock();

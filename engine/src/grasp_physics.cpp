@@ -1,4 +1,5 @@
 #include <graspsim/engine/grasp_physics.h>
+#include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/kinematics.h>
 #include <graspsim/planner/mesh_distance.h>
@@ -181,32 +182,18 @@ std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMes
 
 namespace {
 
-// the flexion joints of every finger in chain order with their coupling ratio
-struct FingerChain {
-  std::vector<int> joints;
-  std::vector<double> ratio;
+// the flexion chains of every finger (finger_chains.h) with the links they move
+struct PhysChain : FingerChain {
   std::vector<int> links;  // links of the finger that carry capsules (moved by some joint)
 };
 
-std::array<FingerChain, kNumFingers> phys_chains(const HandModel& m, const ClosingCoupling& c) {
-  std::array<FingerChain, kNumFingers> chains;
-  for (int j = 0; j < m.num_joints(); ++j) {
-    const std::string& l = m.labels[j];
-    const int f = static_cast<int>(m.joint_finger[j]);
-    double r = 0.0;
-    if (l.find("cmc_flexion") != std::string::npos) r = m.joint_finger[j] == Finger::kThumb ? c.thumb_cmc : 0.0;
-    else if (l.find("mcp_flexion") != std::string::npos) r = m.joint_finger[j] == Finger::kThumb ? c.thumb_mcp : c.finger_mcp;
-    else if (l.find("pip_flexion") != std::string::npos) r = c.finger_pip;
-    else if (l.find("dip_flexion") != std::string::npos) r = c.finger_dip;
-    else if (l.find("ip_flexion") != std::string::npos) r = c.thumb_ip;
-    if (r > 0.0) {
-      chains[f].joints.push_back(j);
-      chains[f].ratio.push_back(r);
-    }
-  }
+std::array<PhysChain, kNumFingers> phys_chains(const HandModel& m, const ClosingCoupling& c) {
+  std::array<PhysChain, kNumFingers> chains;
+  const auto flex = finger_flexion_chains(m, c);
+  for (size_t f = 0; f < flex.size(); ++f) static_cast<FingerChain&>(chains[f]) = flex[f];
   for (const HandCapsule& cap : m.capsules) {
     if (cap.link < 0) continue;
-    FingerChain& ch = chains[static_cast<int>(m.joint_finger[cap.link])];
+    PhysChain& ch = chains[static_cast<int>(m.joint_finger[cap.link])];
     bool moved = false;
     for (int j : ch.joints) moved |= joint_moves_link(m.tree, j, cap.link);
     if (moved && std::find(ch.links.begin(), ch.links.end(), cap.link) == ch.links.end()) ch.links.push_back(cap.link);
@@ -298,7 +285,7 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
   KinematicState st;
 
   for (int f = 0; f < kNumFingers; ++f) {
-    const FingerChain& ch = chains[f];
+    const PhysChain& ch = chains[f];
     if (!options.fingers[f] || ch.joints.empty()) continue;
     std::vector<bool> active(ch.joints.size(), true);
     std::vector<bool> touched(n, false);

@@ -88,6 +88,7 @@ for i, grp in ipairs(clusters.groups) do
   local a = result.alignments[grp.medoid]
   print(("%-5d %5d %-23s %-23s %-23s %8.1f"):format(i, grp.size, v3(a.position), v3(a.palm_normal), v3(a.finger_direction), a.rms_error * 1000))
   world:set_hand_pose(hid, a.pose)
+  world:set_posture(hid, a.q or g.q)  -- the shape, or with the fingers the alignment opened
   local path = graspsim.path_join(out, ("group_%d.png"):format(i))
   -- look at the palm side from the object's outside
   local view = { -a.palm_normal[1] * 0.3 + 0.5, -a.palm_normal[2] * 0.3 + 0.4, -a.palm_normal[3] * 0.3 - 0.6 }

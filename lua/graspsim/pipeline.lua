@@ -215,12 +215,14 @@ function M.cluster(ctx, aligned, opts)
   return r
 end
 
--- a candidate grasp from one alignment: the hand shape at X_OH. The later stages fill it in.
+-- a candidate grasp from one alignment: the hand shape at X_OH (with the fingers the
+-- alignment opened, alignment.q). The later stages fill it in.
 function M.candidate(ctx, object, shape, alignment, group_size)
   local g = ctx.db:grasp(shape)
   local X_OH = alignment.pose
   return {
-    shape = shape, shape_label = g.label, kind = g.kind, q_shape = g.q, q = g.q,
+    shape = shape, shape_label = g.label, kind = g.kind, q_shape = g.q, q = alignment.q or g.q,
+    fingers_opened = alignment.fingers_opened or false,
     X_OH = X_OH, X_WH = la.mul(object.X_WO, X_OH), group_size = group_size or 1,
     fit_rms = alignment.rms_error, fit_max = alignment.max_error,
     times = {}, reasons = {}, status = "pending",

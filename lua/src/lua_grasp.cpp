@@ -289,7 +289,7 @@ int l_align(lua_State* L) {
     const int g = grasp_index(L, d, 3);
     check_options(L, 4, {"epsilon_d", "distance_threshold", "normal_tolerance_deg", "refine", "reject_penetration",
                          "max_penetration", "max_triangles", "max_alignments", "max_per_anchor",
-                         "use_distance_grid"});
+                         "use_distance_grid", "open_pressing_fingers", "max_opening_deg"});
     AlignmentOptions ao;
     ao.epsilon_d = opt_number(L, 4, "epsilon_d", ao.epsilon_d);
     ao.distance_threshold = opt_number(L, 4, "distance_threshold", ao.distance_threshold);
@@ -301,13 +301,15 @@ int l_align(lua_State* L) {
     ao.max_alignments = static_cast<int>(opt_integer(L, 4, "max_alignments", ao.max_alignments));
     ao.max_per_anchor = static_cast<int>(opt_integer(L, 4, "max_per_anchor", ao.max_per_anchor));
     ao.use_distance_grid = opt_boolean(L, 4, "use_distance_grid", ao.use_distance_grid);
+    ao.open_pressing_fingers = opt_boolean(L, 4, "open_pressing_fingers", ao.open_pressing_fingers);
+    ao.max_opening_deg = opt_number(L, 4, "max_opening_deg", ao.max_opening_deg);
     const AlignmentResult r = align_grasp(d.db.grasps[static_cast<size_t>(g)], d.hand, o.samples, *o.distance, ao);
     lua_createtable(L, 0, 5);
     lua_createtable(L, static_cast<int>(r.alignments.size()), 0);
     for (size_t i = 0; i < r.alignments.size(); ++i) {
       const Alignment& a = r.alignments[i];
       const WristPose w = wrist_pose(a.X_OH);
-      lua_createtable(L, 0, 7);
+      lua_createtable(L, 0, 9);
       push_transform(L, a.X_OH);
       lua_setfield(L, -2, "pose");
       push_vec3(L, w.p_O);
@@ -319,6 +321,10 @@ int l_align(lua_State* L) {
       set_number(L, "rms_error", a.rms_error);
       set_number(L, "max_error", a.max_error);
       set_number(L, "penetration", a.penetration);
+      push_vector(L, a.q);
+      lua_setfield(L, -2, "q");
+      lua_pushboolean(L, a.fingers_opened);
+      lua_setfield(L, -2, "fingers_opened");
       lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
     }
     lua_setfield(L, -2, "alignments");

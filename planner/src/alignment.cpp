@@ -2,6 +2,7 @@
 #include <graspsim/planner/alignment.h>
 
 #include <graspsim/planner/error.h>
+#include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/kinematics.h>
 
 #include <Eigen/SVD>
@@ -35,10 +36,14 @@ struct PointCloud {
 using PointTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
                                                       PointCloud, 3, uint32_t>;
 
-// a point of the hand's volume in H with the radius of tissue around it
+// a point of the hand's volume in H with the radius of tissue around it, and where it sits
+// (link, -1 = palm, and the point in the link frame: an opened finger moves it)
 struct BodyPoint {
   Vector3d p_H;
   double radius;
+  int link = -1;
+  Vector3d p_L = Vector3d::Zero();
+  int finger = -1;  // the finger whose flexion chain moves it (-1: none, e.g. the palm)
 };
 
 // the distance tests of the alignment: through the object's distance grid (rigorous bounds
@@ -95,29 +100,45 @@ struct BodyGroup {
   Vector3d c_H;
   double reach = 0.0;
   int first = 0, count = 0;  // range in HandBody::points
+  unsigned fingers = 0;      // bit f: a member moves with finger f
 };
 struct HandBody {
   std::vector<BodyPoint> points;  // grouped
   std::vector<BodyGroup> groups;
 };
 
+// the finger whose flexion chain moves `link` (-1 for the palm or a link no chain moves)
+int moving_finger(const HandModel& hand, const std::array<FingerChain, kNumFingers>& chains, int link) {
+  if (link < 0) return -1;
+  const int f = static_cast<int>(hand.joint_finger[static_cast<size_t>(link)]);
+  for (int j : chains[static_cast<size_t>(f)].joints) {
+    if (joint_moves_link(hand.tree, j, link)) return f;
+  }
+  return -1;
+}
+
 HandBody hand_body(const HandModel& hand, const KinematicState& state) {
+  const auto chains = finger_flexion_chains(hand);
   struct Segment {
     Vector3d a, b;
+    int link;
   };
   std::vector<Segment> segs;
   std::vector<std::vector<BodyPoint>> members;
   for (const HandCapsule& c : hand.capsules) {
     const Eigen::Isometry3d X = c.link < 0 ? Eigen::Isometry3d::Identity() : state.X_BL[static_cast<size_t>(c.link)];
     const Vector3d a = X * c.p0_L, b = X * c.p1_L;
-    segs.push_back({a, b});
+    segs.push_back({a, b, c.link});
     members.emplace_back();
     const int n = std::max(2, static_cast<int>(std::ceil((b - a).norm() / 0.01)) + 1);
-    for (int i = 0; i < n; ++i) members.back().push_back({a + (b - a) * (static_cast<double>(i) / (n - 1)), c.radius});
+    for (int i = 0; i < n; ++i) {
+      const double t = static_cast<double>(i) / (n - 1);
+      members.back().push_back({a + (b - a) * t, c.radius, c.link, c.p0_L + (c.p1_L - c.p0_L) * t});
+    }
   }
   for (const HandSensor& s : hand.sensors) {
     const Eigen::Isometry3d X = s.link < 0 ? Eigen::Isometry3d::Identity() : state.X_BL[static_cast<size_t>(s.link)];
-    const BodyPoint bp{X * s.p_L, s.radius};
+    const BodyPoint bp{X * s.p_L, s.radius, s.link, s.p_L};
     size_t best = 0;
     double best_d = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < segs.size(); ++k) {
@@ -130,7 +151,7 @@ HandBody hand_body(const HandModel& hand, const KinematicState& state) {
       }
     }
     if (segs.empty()) {
-      segs.push_back({bp.p_H, bp.p_H});
+      segs.push_back({bp.p_H, bp.p_H, s.link});
       members.emplace_back();
     }
     members[best].push_back(bp);
@@ -141,8 +162,10 @@ HandBody hand_body(const HandModel& hand, const KinematicState& state) {
     g.c_H = 0.5 * (segs[k].a + segs[k].b);
     g.first = static_cast<int>(body.points.size());
     g.count = static_cast<int>(members[k].size());
-    for (const BodyPoint& b : members[k]) {
+    for (BodyPoint b : members[k]) {
       g.reach = std::max(g.reach, b.radius + (b.p_H - g.c_H).norm());
+      b.finger = moving_finger(hand, chains, b.link);
+      if (b.finger >= 0) g.fingers |= 1u << b.finger;
       body.points.push_back(b);
     }
     if (g.count > 0) body.groups.push_back(g);
@@ -351,6 +374,87 @@ bool back_off(const Queries& object, const HandBody& hand, const BodyWork& at_st
   return moved;
 }
 
+// does a point of finger f's groups press deeper than `limit`? (the grid's bounds decide
+// where they can, the exact press the rest)
+bool finger_presses(const Queries& object, const HandBody& hand, const Eigen::Isometry3d& X_OH, int f, double limit) {
+  for (const BodyGroup& g : hand.groups) {
+    if ((g.fingers & (1u << f)) == 0) continue;
+    if (object.signed_distance_at_least(X_OH * g.c_H, g.reach)) continue;
+    for (int i = g.first; i < g.first + g.count; ++i) {
+      const BodyPoint& b = hand.points[static_cast<size_t>(i)];
+      if (b.finger != f) continue;
+      const Vector3d p = X_OH * b.p_H;
+      if (b.radius - object.signed_distance_bounds(p, true).lower <= limit) continue;  // O(1) first
+      const DistanceBounds sb = object.signed_distance_bounds(p);
+      if (b.radius - sb.lower <= limit) continue;
+      if (b.radius - sb.upper > limit) return true;
+      if (point_depth(object, b, p, std::max(-sb.lower, sb.upper)) > limit) return true;
+    }
+  }
+  return false;
+}
+
+// the body points and group centres of finger f at a new state
+void move_finger(const KinematicState& state, int f, HandBody* hand) {
+  for (BodyGroup& g : hand->groups) {
+    if ((g.fingers & (1u << f)) == 0) continue;
+    Vector3d c = Vector3d::Zero();
+    for (int i = g.first; i < g.first + g.count; ++i) {
+      BodyPoint& b = hand->points[static_cast<size_t>(i)];
+      if (b.finger == f) b.p_H = point_position(state, b.link, b.p_L);
+      c += b.p_H;
+    }
+    g.c_H = c / static_cast<double>(g.count);
+    g.reach = 0.0;
+    for (int i = g.first; i < g.first + g.count; ++i) {
+      const BodyPoint& b = hand->points[static_cast<size_t>(i)];
+      g.reach = std::max(g.reach, b.radius + (b.p_H - g.c_H).norm());
+    }
+  }
+}
+
+// opens every finger of the hand shape that presses deeper than max_penetration at X_OH
+// (its flexion joints back in the closing ratios, steps of kOpenStep of the closing
+// parameter, until it no longer does, at most max_open rad): the object is a little larger
+// than the one the shape was made for. q, body and the contact sample positions samples_p_H
+// are updated; false when a pressing finger cannot be opened far enough or nothing presses
+// from a finger
+constexpr double kOpenStep = 3.0 * std::numbers::pi / 180.0;
+bool open_fingers(const Queries& object, const HandModel& hand, const std::array<FingerChain, kNumFingers>& chains,
+                  const std::vector<std::pair<int, Vector3d>>& sample_links, const Eigen::Isometry3d& X_OH,
+                  double max_penetration, double max_open, Eigen::VectorXd* q, HandBody* body,
+                  std::vector<Vector3d>* samples_p_H, KinematicState* state) {
+  const int max_steps = static_cast<int>(std::floor(max_open / kOpenStep + 1e-9));
+  bool opened = false;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!finger_presses(object, *body, X_OH, f, max_penetration)) continue;
+    const FingerChain& ch = chains[static_cast<size_t>(f)];
+    bool out = false;
+    for (int step = 0; step < max_steps && !out; ++step) {
+      bool moved = false;
+      for (size_t k = 0; k < ch.joints.size(); ++k) {
+        const int j = ch.joints[k];
+        const double lo = hand.tree.joints[static_cast<size_t>(j)].lower;
+        const double v = std::max(lo, (*q)[j] - ch.ratio[k] * kOpenStep);
+        moved = moved || v < (*q)[j];
+        (*q)[j] = v;
+      }
+      if (!moved) return false;  // at the limits and still pressing
+      forward_kinematics(hand.tree, *q, state);
+      move_finger(*state, f, body);
+      out = !finger_presses(object, *body, X_OH, f, max_penetration);
+    }
+    if (!out) return false;
+    opened = true;
+  }
+  if (opened) {
+    for (size_t k = 0; k < sample_links.size(); ++k) {
+      (*samples_p_H)[k] = point_position(*state, sample_links[k].first, sample_links[k].second);
+    }
+  }
+  return opened;
+}
+
 void validate(const AlignmentOptions& o) {
   auto pos = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0.0) {
@@ -368,6 +472,9 @@ void validate(const AlignmentOptions& o) {
   if (o.max_triangles <= 0) throw InputError("alignment option max_triangles must be > 0, got " + std::to_string(o.max_triangles));
   if (o.max_alignments <= 0) throw InputError("alignment option max_alignments must be > 0, got " + std::to_string(o.max_alignments));
   if (o.max_per_anchor < 0) throw InputError("alignment option max_per_anchor must be >= 0, got " + std::to_string(o.max_per_anchor));
+  if (!std::isfinite(o.max_opening_deg) || o.max_opening_deg < 0.0) {
+    throw InputError("alignment option max_opening_deg must be finite and >= 0, got " + std::to_string(o.max_opening_deg));
+  }
 }
 
 double angle_between(const Vector3d& a, const Vector3d& b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
@@ -473,6 +580,24 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
   KinematicState state;
   forward_kinematics(hand.tree, grasp.q, &state);
   const HandBody body = hand_body(hand, state);
+  // for opening fingers that press (open_pressing_fingers): the chains, the contact samples'
+  // links, and the samples' positions of the shape
+  const auto chains = finger_flexion_chains(hand);
+  std::vector<std::pair<int, Vector3d>> sample_links;
+  std::vector<Vector3d> shape_p_H;
+  for (size_t k = 0; k < hs.size(); ++k) {
+    const HandSample& hsm = hand.samples[static_cast<size_t>(grasp.sample_ids[k])];
+    sample_links.emplace_back(hsm.link, hsm.p_L);
+    shape_p_H.push_back(hs[k].p);
+  }
+  // power grasps only: a precision grasp's contact samples are its fingertips, which opening
+  // moves off the surface (measured: the tripod on the tennis ball found no alignment either
+  // way, and searched 5x longer with it)
+  const bool open_fingers_here = options.open_pressing_fingers && grasp.kind == "power";
+  HandBody opened_body;
+  Eigen::VectorXd opened_q;
+  std::vector<Vector3d> opened_p_H(hs.size());
+  KinematicState opened_state;
 
   const int n = static_cast<int>(object_samples.size());
   // anchors in a strided order so that a max_triangles cut does not favour one region
@@ -600,12 +725,14 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         }
         // every contact sample within the threshold (exact: the grid's bounds decide where
         // they can, the exact distance the rest)
+        // (of the shape's contact samples, or of the opened hand's)
+        const std::vector<Vector3d>* sample_p = &shape_p_H;
         auto contact_ok = [&](const Eigen::Isometry3d& Y) {
           for (int k : coarse_order) {
-            if (object.distance_exceeds(Y * hs[static_cast<size_t>(k)].p, thr)) return false;
+            if (object.distance_exceeds(Y * (*sample_p)[static_cast<size_t>(k)], thr)) return false;
           }
           for (int k : coarse_order) {
-            const Vector3d p = Y * hs[static_cast<size_t>(k)].p;
+            const Vector3d p = Y * (*sample_p)[static_cast<size_t>(k)];
             if (object.approximate_closest_point(p, true).distance <= thr) continue;  // an upper bound
             if (object.distance_bounds(p).upper > thr && object.distance(p, thr) > thr) return false;
           }
@@ -616,26 +743,46 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
           continue;
         }
         double pen = 0.0;
+        const HandBody* bp = &body;  // the shape's body, or the opened hand's
+        bool opened = false;
         if (options.reject_penetration) {
           // up to 2.5 max_penetration (deeper: rejected without the back-off)
           pen = body_depth_bounded(object, body, X, options.max_penetration, 2.5 * options.max_penetration, &depth_work);
+          if (pen > options.max_penetration && pen <= 2.5 * options.max_penetration && open_fingers_here) {
+            // fingers that press (the object is larger than the shape's): open them, then the
+            // opened hand's contact samples must still lie within the threshold
+            opened_body = body;
+            opened_q = grasp.q;
+            if (open_fingers(object, hand, chains, sample_links, X, options.max_penetration,
+                             options.max_opening_deg * std::numbers::pi / 180.0, &opened_q, &opened_body, &opened_p_H,
+                             &opened_state)) {
+              opened = true;
+              bp = &opened_body;
+              sample_p = &opened_p_H;
+              if (!contact_ok(X)) {
+                ++result.rejected_distance;
+                continue;
+              }
+              pen = body_depth_bounded(object, *bp, X, options.max_penetration, 2.5 * options.max_penetration, &depth_work);
+            }
+          }
           if (pen > options.max_penetration && pen <= 2.5 * options.max_penetration) {
             // a shallow press (the least-squares fit puts some samples a little inside): move
             // the hand out along the pressed points' normals and test that pose again
             Eigen::Isometry3d Y = X;
             auto near_contact = [&](const Eigen::Isometry3d& Z) {
               for (int k : coarse_order) {
-                if (object.distance_exceeds(Z * hs[static_cast<size_t>(k)].p, thr)) return false;
+                if (object.distance_exceeds(Z * (*sample_p)[static_cast<size_t>(k)], thr)) return false;
               }
               return true;
             };
             int probe = -1;
-            if (back_off(object, body, depth_work, options.max_penetration, near_contact, &Y, &probe)) {
+            if (back_off(object, *bp, depth_work, options.max_penetration, near_contact, &Y, &probe)) {
               // one point pressed deeper than allowed rejects the moved pose (the same outcome
               // as the full test below, which a miss leaves to decide)
               bool pressed_deep = false;
               if (probe >= 0) {
-                const BodyPoint& pb = body.points[static_cast<size_t>(probe)];
+                const BodyPoint& pb = bp->points[static_cast<size_t>(probe)];
                 const Vector3d pp = Y * pb.p_H;
                 const DistanceBounds sb = object.signed_distance_bounds(pp);
                 pressed_deep = pb.radius - sb.upper > options.max_penetration ||
@@ -643,7 +790,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
                                 point_depth(object, pb, pp, std::max(-sb.lower, sb.upper)) > options.max_penetration);
               }
               if (!pressed_deep && contact_ok(Y)) {
-                const double p2 = body_depth_bounded(object, body, Y, options.max_penetration, options.max_penetration, &depth_work);
+                const double p2 = body_depth_bounded(object, *bp, Y, options.max_penetration, options.max_penetration, &depth_work);
                 if (p2 <= options.max_penetration) {
                   X = Y;
                   pen = p2;
@@ -659,7 +806,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         // the fit errors of the accepted pose (exact distances)
         double sum2 = 0.0, worst = 0.0;
         for (size_t k = 0; k < hs.size(); ++k) {
-          const Vector3d p = X * hs[k].p;
+          const Vector3d p = X * (*sample_p)[k];
           // (the search within an upper bound of the distance is faster)
           const double d = object.distance(p, std::min(thr, object.approximate_closest_point(p, true).distance));
           GS_CHECK(d <= thr);
@@ -668,6 +815,8 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         }
         Alignment al;
         al.X_OH = X;
+        al.q = opened ? opened_q : grasp.q;
+        al.fingers_opened = opened;
         al.rms_error = std::sqrt(sum2 / static_cast<double>(hs.size()));
         al.max_error = worst;
         al.penetration = pen;

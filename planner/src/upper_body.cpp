@@ -645,9 +645,17 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
     if (best.size() == 0 && options.objective == BodyObjective::kDiscomfort) {
       UpperBodyOptions od = options;
       od.objective = BodyObjective::kDisplacement;
-      const UpperBodyResult rd = predict_upper_body_posture(model, targets, od);
+      UpperBodyResult rd = predict_upper_body_posture(model, targets, od);
       out.iterations += rd.iterations;
       if (rd.status == UpperBodyStatus::kSolved) run(rd.q, &best, &best_f);
+      // reachability does not depend on the objective (the unreachable search minimises the
+      // wrist error): an unreachable pose is reported as the displacement search found it
+      // instead of being searched for again
+      if (rd.status == UpperBodyStatus::kUnreachable) {
+        rd.iterations = out.iterations;
+        rd.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return rd;
+      }
     }
     if (best.size() == 0) {
       for (const Eigen::VectorXd& s : spread) {

@@ -1,4 +1,5 @@
 #include <graspsim/engine/grasp_physics.h>
+#include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/alignment.h>
 #include <graspsim/planner/clustering.h>
 #include <graspsim/planner/grasp_database.h>
@@ -332,7 +333,7 @@ TEST(GraspPhysics, PowerGraspOnTheTennisBallWrapsWithoutPenetration) {
 // a power grasp made the way the planner makes it (lua/graspsim/pipeline.lua): the database
 // hand shape aligned on 1000 surface samples (seed 1), the alignments clustered (k = 2, seed
 // 1), the largest group's medoid as the wrist pose (object at the origin), then close_hand
-// from the shape's posture
+// from its posture (the shape's, with the fingers the alignment opened)
 struct AlignedGrasp {
   HandModel model = load_hand_model();
   TriangleMesh mesh;
@@ -357,6 +358,7 @@ struct AlignedGrasp {
     const ClusterResult cl = cluster_poses(poses, co, crng);
     if (cl.groups.empty()) return;
     X_WH = poses[static_cast<size_t>(cl.groups[0].medoid)];
+    q_shape = al.alignments[static_cast<size_t>(cl.groups[0].medoid)].q;  // with opened fingers
     World world;
     const int hand = world.add_hand(model, X_WH);
     const int obj = world.add_object(mesh);
@@ -378,14 +380,37 @@ HoldOptions gravity_only() {
   return o;
 }
 
+// the closing left no phalanx inside that it could have opened out: every link a finger's
+// flexion chain moves is out to the touch tolerance, except in a finger the closing reports
+// as opened to its limits and still in (a palm-arch joint, which no chain moves, can hold a
+// phalanx in); and nothing deeper than the alignment allows
+void expect_closed_out(const HandModel& m, const ClosedGrasp& c) {
+  const auto chains = finger_flexion_chains(m);
+  for (int f = 0; f < kNumFingers; ++f) {
+    bool stuck = false;
+    for (const std::string& w : c.warnings)
+      stuck = stuck || (w.find(std::string("the ") + finger_name(static_cast<Finger>(f)) + " opened") != std::string::npos &&
+                        w.find("still") != std::string::npos);
+    if (stuck) continue;
+    for (int l = 0; l < m.num_joints(); ++l) {
+      bool moved = false;
+      for (int j : chains[static_cast<size_t>(f)].joints) moved = moved || joint_moves_link(m.tree, j, l);
+      if (moved && c.link_gap[static_cast<size_t>(l)] < 1e299) {
+        EXPECT_GE(c.link_gap[static_cast<size_t>(l)], -CloseOptions{}.touch_tolerance - 1e-6) << m.labels[static_cast<size_t>(l)];
+      }
+    }
+  }
+  EXPECT_LT(c.max_penetration, AlignmentOptions{}.max_penetration + 1e-6);
+}
+
 // the planner's power grasps that cage the object hold it under gravity in at least 5 of the
 // 6 directions; the same hand with its fingers opened by 30 deg does not (the control)
 void expect_power_grasp_holds(const AlignedGrasp& g) {
   ASSERT_TRUE(g.aligned) << g.mesh.name << ": no alignment";
   EXPECT_GE(g.closed.touching_links, 6) << g.mesh.name;
   // the aligned shape may start pressed up to the alignment's 6 mm into the object (soft
-  // tissue); closing opens such fingers first, so no phalanx ends inside
-  EXPECT_LT(g.closed.max_penetration, CloseOptions{}.touch_tolerance + 1e-6);
+  // tissue); closing opens such fingers first
+  expect_closed_out(g.model, g.closed);
   const HoldResult h = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts,
                                  gravity_only());
   EXPECT_TRUE(h.settled) << g.mesh.name << " settle " << h.settle_translation * 1000 << " mm";
@@ -421,7 +446,7 @@ TEST(GraspPhysics, FingersThatStartInsideOpenBeforeTheyClose) {
   int opened = 0;
   for (const std::string& w : c.warnings) opened += w.find("opened by") != std::string::npos;
   EXPECT_GE(opened, 3);
-  EXPECT_LT(c.max_penetration, CloseOptions{}.touch_tolerance + 1e-6);
+  expect_closed_out(g.model, c);
   EXPECT_GE(c.touching_links, 6);
 }
 

@@ -111,10 +111,17 @@ TEST(Alignment, NoAcceptedAlignmentPutsTheHandInsideTheObject) {
   o.distance_threshold = 0.010;
   const AlignRun r = align_on(mug, "small_diameter", 3, o);
   ASSERT_FALSE(r.result.alignments.empty());
-  KinematicState st;
   const GraspShape& g = db().grasps[static_cast<size_t>(db().find("small_diameter"))];
-  forward_kinematics(hand().tree, g.q, &st);
+  int opened = 0;
   for (const Alignment& a : r.result.alignments) {
+    // in the alignment's posture: the shape's, or with pressing fingers opened
+    ASSERT_EQ(a.q.size(), g.q.size());
+    if (!a.fingers_opened) {
+      EXPECT_EQ(a.q, g.q);
+    }
+    opened += a.fingers_opened;
+    KinematicState st;
+    forward_kinematics(hand().tree, a.q, &st);
     EXPECT_LE(hand_penetration(hand(), st, md, a.X_OH), o.max_penetration + 1e-12);
     // no bone axis (capsule segment) point and no sensor centre inside the hammer
     for (const HandCapsule& c : hand().capsules) {
@@ -128,8 +135,9 @@ TEST(Alignment, NoAcceptedAlignmentPutsTheHandInsideTheObject) {
     // every contact sample within the threshold of the surface, and the reported errors are
     // the exact ones (the grid's bounds only decide which exact tests are needed)
     double worst = 0.0, sum2 = 0.0;
-    for (const SurfaceSample& s : g.samples_H) {
-      const double d = md.distance(a.X_OH * s.p);
+    for (size_t k = 0; k < g.samples_H.size(); ++k) {
+      const HandSample& hsm = hand().samples[static_cast<size_t>(g.sample_ids[k])];
+      const double d = md.distance(a.X_OH * point_position(st, hsm.link, hsm.p_L));
       EXPECT_LE(d, o.distance_threshold + 1e-12);
       worst = std::max(worst, d);
       sum2 += d * d;
@@ -145,9 +153,53 @@ TEST(Alignment, NoAcceptedAlignmentPutsTheHandInsideTheObject) {
   const AlignRun r2 = align_on(mug, "small_diameter", 3, off);
   EXPECT_GT(r.result.rejected_penetration, 0);
   EXPECT_EQ(r2.result.rejected_penetration, 0);
+  KinematicState st;
+  forward_kinematics(hand().tree, g.q, &st);
   int pressed = 0;
   for (const Alignment& a : r2.result.alignments) pressed += hand_penetration(hand(), st, md, a.X_OH) > o.max_penetration;
   EXPECT_GT(pressed, 0);
+  std::printf("%d of %zu alignments with fingers opened\n", opened, r.result.alignments.size());
+}
+
+// a shape made for a 35 mm ball on a 40 mm sphere: its fingers press in, and the alignment
+// opens them (Alignment::q) instead of rejecting the pose; the opened hand presses at most
+// max_penetration and its contact samples lie within the threshold. without the opening
+// far fewer poses are accepted from as many triangles
+TEST(Alignment, PressingFingersOpenOnALargerObject) {
+  const TriangleMesh ball = make_sphere(0.04, 3);
+  const MeshDistance md(ball);
+  AlignmentOptions o;
+  o.distance_threshold = 0.010;
+  o.max_alignments = 60;
+  const AlignRun r = align_on(ball, "power_sphere", 1, o);
+  ASSERT_FALSE(r.result.alignments.empty());
+  const GraspShape& g = db().grasps[static_cast<size_t>(db().find("power_sphere"))];
+  int opened = 0;
+  for (const Alignment& a : r.result.alignments) {
+    opened += a.fingers_opened;
+    KinematicState st;
+    forward_kinematics(hand().tree, a.q, &st);
+    EXPECT_LE(hand_penetration(hand(), st, md, a.X_OH), o.max_penetration + 1e-12);
+    EXPECT_NEAR(a.penetration, hand_penetration(hand(), st, md, a.X_OH), 1e-12);
+    for (size_t k = 0; k < g.samples_H.size(); ++k) {
+      const HandSample& hsm = hand().samples[static_cast<size_t>(g.sample_ids[k])];
+      EXPECT_LE(md.distance(a.X_OH * point_position(st, hsm.link, hsm.p_L)), o.distance_threshold + 1e-12);
+    }
+    // opened: only flexion joints moved, and only back (towards extension), within the limits
+    for (int j = 0; j < hand().num_joints(); ++j) {
+      EXPECT_LE(a.q[j], g.q[j] + 1e-15);
+      if (a.q[j] < g.q[j]) {
+        EXPECT_NE(hand().labels[static_cast<size_t>(j)].find("flexion"), std::string::npos);
+      }
+      EXPECT_GE(a.q[j], hand().tree.joints[static_cast<size_t>(j)].lower - 1e-15);
+    }
+  }
+  EXPECT_GT(opened, r.result.alignments.size() / 2);
+  AlignmentOptions closed = o;
+  closed.open_pressing_fingers = false;
+  const AlignRun r2 = align_on(ball, "power_sphere", 1, closed);
+  for (const Alignment& a : r2.result.alignments) EXPECT_FALSE(a.fingers_opened);
+  EXPECT_GT(r2.result.triangles, r.result.triangles);  // it searches longer for its 60
 }
 
 // the distance grid behind the alignment's fast tests: its bounds must contain the exact

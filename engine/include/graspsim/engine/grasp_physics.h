@@ -8,6 +8,7 @@
 
 #include <graspsim/engine/contacts.h>
 #include <graspsim/engine/world.h>
+#include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/hand_model.h>
 #include <graspsim/planner/mass_properties.h>
 #include <graspsim/planner/mesh.h>
@@ -48,15 +49,6 @@ std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMes
 
 // ---------------------------------------------------------------------------------------------
 // closing the hand (item 2)
-
-// the coupling inside a finger: while a finger closes, its flexion joints advance together in
-// these ratios (per unit of the finger's closing parameter). from the joint ranges and the
-// measured DIP ~ 2/3 PIP coupling (REFERENCE.md s2): MCP 1, PIP 1.25 (100/80 deg ranges),
-// DIP 0.83 (2/3 of PIP); thumb CMC flexion 0.5, MCP 1, IP 1.2 (80/55 deg ranges, slowed).
-struct ClosingCoupling {
-  double finger_mcp = 1.0, finger_pip = 1.25, finger_dip = 0.83;
-  double thumb_cmc = 0.5, thumb_mcp = 1.0, thumb_ip = 1.2;
-};
 
 struct CloseOptions {
   std::array<bool, kNumFingers> fingers{true, true, true, true, true};  // which fingers close

@@ -63,6 +63,16 @@ struct AlignmentOptions {
                                       // that max_alignments does not fill from one region of
                                       // a shape that fits everywhere; 0 = max(1,
                                       // max_alignments / 25); >= 0
+  // a finger of a power grasp's hand shape that presses deeper than max_penetration (up to
+  // 2.5 max_penetration, as for the back-off; the object is larger than the one the shape was
+  // made for) is opened: its flexion joints go back in the closing
+  // ratios of finger_chains.h, 3 deg of the closing parameter at a time, until it no longer
+  // presses; the opened hand's contact samples must then lie within the distance threshold,
+  // and the alignment carries the opened joint angles (Alignment::q). false: such poses are
+  // only backed off (translated) or rejected. max_opening_deg: at most this much opening of
+  // a finger's closing parameter (deg, the user's unit; >= 0)
+  bool open_pressing_fingers = true;
+  double max_opening_deg = 30.0;
   bool use_distance_grid = true;      // decide the distance tests through the object's
                                       // distance grid (MeshDistance::distance_bounds etc.,
                                       // exact queries only where the bounds do not decide);
@@ -74,8 +84,10 @@ struct Alignment {
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();  // hand frame in the object frame
   double rms_error = 0.0;  // m, RMS distance of the contact samples to the surface
   double max_error = 0.0;  // m, largest such distance
-  double penetration = 0.0;  // m, deepest press of a capsule or sensor (0 when none)
+  double penetration = 0.0;  // m, deepest press of a capsule or sensor (0 when none), in q
   std::array<int, 3> object_samples{-1, -1, -1};  // the matched object triangle
+  Eigen::VectorXd q;             // rad: the hand's joint angles, the shape's or, when
+  bool fingers_opened = false;   // fingers_opened, with pressing fingers opened
 };
 
 struct AlignmentResult {

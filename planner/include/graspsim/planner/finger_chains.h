@@ -1,0 +1,35 @@
+// The flexion chains of the fingers and their closing coupling: how the joints of a finger
+// move together when it closes (or opens) by one parameter. Used by the physics closing
+// (engine/grasp_physics.h) and by the alignment, which opens fingers that press into the
+// object (alignment.h).
+#pragma once
+
+#include <graspsim/planner/hand_model.h>
+
+#include <array>
+#include <vector>
+
+namespace gs {
+
+// the coupling inside a finger: while a finger closes, its flexion joints advance together in
+// these ratios (per unit of the finger's closing parameter). from the joint ranges and the
+// measured DIP ~ 2/3 PIP coupling (REFERENCE.md s2): MCP 1, PIP 1.25 (100/80 deg ranges),
+// DIP 0.83 (2/3 of PIP); thumb CMC flexion 0.5, MCP 1, IP 1.2 (80/55 deg ranges, slowed).
+struct ClosingCoupling {
+  double finger_mcp = 1.0, finger_pip = 1.25, finger_dip = 0.83;
+  double thumb_cmc = 0.5, thumb_mcp = 1.0, thumb_ip = 1.2;
+};
+
+// a finger's flexion joints (model joint indices, in chain order) with their ratios
+struct FingerChain {
+  std::vector<int> joints;
+  std::vector<double> ratio;
+};
+
+// the chains of the five fingers (Finger order), found by the joints' anatomical labels
+// (*_mcp_flexion, *_pip_flexion, *_dip_flexion, thumb cmc/mcp/ip flexion); the palm-arch and
+// abduction joints are in no chain
+std::array<FingerChain, kNumFingers> finger_flexion_chains(const HandModel& model,
+                                                           const ClosingCoupling& coupling = {});
+
+}  // namespace gs
