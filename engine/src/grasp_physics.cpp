@@ -616,26 +616,23 @@ class PhysSolver : public btMultiBodyConstraintSolver {
   }
 
  private:
-  // applies `impulse` on row c before the iterations, the way the base warm-starts its rows
+  // applies `impulse` on row c before the iterations, the way the base warm-starts its rows:
+  // on each side the multibody's velocities, or the solver body's
   void start(btMultiBodySolverConstraint& c, btScalar impulse) {
     if (impulse == 0.0) return;
     c.m_appliedImpulse = impulse;
-    if (c.m_multiBodyA) {
-      btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[c.m_jacAindex];
-      c.m_multiBodyA->applyDeltaVeeMultiDof2(dv, impulse);
-      applyDeltaVee(dv, impulse, c.m_deltaVelAindex, c.m_multiBodyA->getNumDofs() + 6);
-    } else if (c.m_solverBodyIdA >= 0) {
-      btSolverBody& b = m_tmpSolverBodyPool[c.m_solverBodyIdA];
-      b.internalApplyImpulse(c.m_contactNormal1 * b.internalGetInvMass(), c.m_angularComponentA, impulse);
-    }
-    if (c.m_multiBodyB) {
-      btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[c.m_jacBindex];
-      c.m_multiBodyB->applyDeltaVeeMultiDof2(dv, impulse);
-      applyDeltaVee(dv, impulse, c.m_deltaVelBindex, c.m_multiBodyB->getNumDofs() + 6);
-    } else if (c.m_solverBodyIdB >= 0) {
-      btSolverBody& b = m_tmpSolverBodyPool[c.m_solverBodyIdB];
-      b.internalApplyImpulse(c.m_contactNormal2 * b.internalGetInvMass(), c.m_angularComponentB, impulse);
-    }
+    auto side = [&](btMultiBody* mb, int jac, int dvel, int body, const btVector3& normal, const btVector3& angular) {
+      if (mb) {
+        btScalar* dv = &m_data.m_deltaVelocitiesUnitImpulse[jac];
+        mb->applyDeltaVeeMultiDof2(dv, impulse);
+        applyDeltaVee(dv, impulse, dvel, mb->getNumDofs() + 6);
+      } else if (body >= 0) {
+        btSolverBody& b = m_tmpSolverBodyPool[body];
+        b.internalApplyImpulse(normal * b.internalGetInvMass(), angular, impulse);
+      }
+    };
+    side(c.m_multiBodyA, c.m_jacAindex, c.m_deltaVelAindex, c.m_solverBodyIdA, c.m_contactNormal1, c.m_angularComponentA);
+    side(c.m_multiBodyB, c.m_jacBindex, c.m_deltaVelBindex, c.m_solverBodyIdB, c.m_contactNormal2, c.m_angularComponentB);
   }
   double factor_;
 };

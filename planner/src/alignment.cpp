@@ -727,10 +727,15 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         // they can, the exact distance the rest)
         // (of the shape's contact samples, or of the opened hand's)
         const std::vector<Vector3d>* sample_p = &shape_p_H;
-        auto contact_ok = [&](const Eigen::Isometry3d& Y) {
+        // no contact sample provably beyond the threshold (the grid's lower bounds only)
+        auto near_contact = [&](const Eigen::Isometry3d& Y) {
           for (int k : coarse_order) {
             if (object.distance_exceeds(Y * (*sample_p)[static_cast<size_t>(k)], thr)) return false;
           }
+          return true;
+        };
+        auto contact_ok = [&](const Eigen::Isometry3d& Y) {
+          if (!near_contact(Y)) return false;
           for (int k : coarse_order) {
             const Vector3d p = Y * (*sample_p)[static_cast<size_t>(k)];
             if (object.approximate_closest_point(p, true).distance <= thr) continue;  // an upper bound
@@ -770,12 +775,6 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
             // a shallow press (the least-squares fit puts some samples a little inside): move
             // the hand out along the pressed points' normals and test that pose again
             Eigen::Isometry3d Y = X;
-            auto near_contact = [&](const Eigen::Isometry3d& Z) {
-              for (int k : coarse_order) {
-                if (object.distance_exceeds(Z * (*sample_p)[static_cast<size_t>(k)], thr)) return false;
-              }
-              return true;
-            };
             int probe = -1;
             if (back_off(object, *bp, depth_work, options.max_penetration, near_contact, &Y, &probe)) {
               // one point pressed deeper than allowed rejects the moved pose (the same outcome

@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <numbers>
 #include <random>
 #include <set>
@@ -118,46 +120,51 @@ void expect_distinct_groups(const std::vector<Eigen::Isometry3d>& poses, std::mt
   }
 }
 
+// a YCB mesh with the database, 1000 surface samples (seed 1) and the alignment options of the
+// distinct-groups tests; poses(g): the alignments of shape g
+struct SampledYcb {
+  HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
+  GraspDatabase db = load_grasp_database(default_grasp_database_path(), hand);
+  TriangleMesh mesh;
+  std::unique_ptr<MeshDistance> md;
+  std::mt19937_64 rng{1};
+  std::vector<SurfaceSample> samples;
+  explicit SampledYcb(const std::string& file)
+      : mesh(load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/" + file).mesh),
+        md(std::make_unique<MeshDistance>(mesh)),
+        samples(sample_surface(mesh, 1000, rng)) {}
+  std::vector<Eigen::Isometry3d> poses(const GraspShape& g) const {
+    AlignmentOptions ao;
+    ao.distance_threshold = 0.010;
+    std::vector<Eigen::Isometry3d> out;
+    for (const Alignment& al : align_grasp(g, hand, samples, *md, ao).alignments) out.push_back(al.X_OH);
+    return out;
+  }
+};
+
 // on real objects the groups are different hand poses, not copies of one
 TEST(Clustering, GroupsOnTheHammerAreDistinctPoses) {
-  const HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
-  const GraspDatabase db = load_grasp_database(default_grasp_database_path(), hand);
-  const TriangleMesh m = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_048_hammer.obj").mesh;
-  const MeshDistance md(m);
-  std::mt19937_64 rng(1);
-  const auto s = sample_surface(m, 1000, rng);
-  AlignmentOptions ao;
-  ao.distance_threshold = 0.010;
-  const AlignmentResult a = align_grasp(db.grasps[static_cast<size_t>(db.find("small_diameter"))], hand, s, md, ao);
-  ASSERT_GE(a.alignments.size(), 20u);
-  std::vector<Eigen::Isometry3d> poses;
-  for (const Alignment& al : a.alignments) poses.push_back(al.X_OH);
-  expect_distinct_groups(poses, rng, "small_diameter");
+  SampledYcb o("ycb_048_hammer.obj");
+  const std::vector<Eigen::Isometry3d> poses = o.poses(o.db.grasps[static_cast<size_t>(o.db.find("small_diameter"))]);
+  ASSERT_GE(poses.size(), 20u);
+  expect_distinct_groups(poses, o.rng, "small_diameter");
 }
 
 // the YCB mug (a scan with pinch pairs, 93 mm across): the first power grasp of the database
 // that aligns in at least 12 poses gives groups that are different hand poses
 TEST(Clustering, GroupsOnTheMugAreDistinctPoses) {
-  const HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
-  const GraspDatabase db = load_grasp_database(default_grasp_database_path(), hand);
-  const TriangleMesh m = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_025_mug.obj").mesh;
-  const MeshDistance md(m);
-  std::mt19937_64 rng(1);
-  const auto s = sample_surface(m, 1000, rng);
-  AlignmentOptions ao;
-  ao.distance_threshold = 0.010;
+  SampledYcb o("ycb_025_mug.obj");
   std::vector<Eigen::Isometry3d> poses;
   std::string used;
-  for (const GraspShape& g : db.grasps) {
+  for (const GraspShape& g : o.db.grasps) {
     if (g.kind != "power") continue;
-    const AlignmentResult a = align_grasp(g, hand, s, md, ao);
-    if (a.alignments.size() < 12) continue;
-    for (const Alignment& al : a.alignments) poses.push_back(al.X_OH);
+    poses = o.poses(g);
+    if (poses.size() < 12) continue;
     used = g.name;
     break;
   }
   ASSERT_FALSE(used.empty()) << "no power grasp aligns on the mug in 12 poses";
-  expect_distinct_groups(poses, rng, used);
+  expect_distinct_groups(poses, o.rng, used);
 }
 
 }  // namespace
