@@ -16,7 +16,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <functional>
 #include <utility>
 
 namespace gs::quality_internal {
@@ -207,11 +207,70 @@ MinNorm<D> wolfe(const std::vector<Vec<D>>& P, double s) {
   return out;
 }
 
-// the expanding polytope, simplicial facets
+// the expanding polytope, simplicial facets. Facet data lives in separate arrays (topology,
+// planes, per-insertion marks, bookkeeping) so that the visibility search and the ridge walks
+// touch little memory, and the arrays are kept per thread across calls (no allocation, no
+// page faults on fresh memory once warm).
+template <int D>
+struct ExpanderTopo {
+  std::array<int, D> v;   // vertex indices
+  std::array<int, D> nb;  // nb[k]: the facet across the ridge opposite v[k]
+};
+template <int D>
+struct ExpanderPlane {
+  Vec<D> u;  // outward unit normal
+  double d;  // offset: u.x = d on the facet
+};
+struct ExpanderMark {
+  double vd = 0.0;      // signed distance of the point being added (valid when stamp matches)
+  unsigned stamp = 0;   // insertion that last visited the facet
+  unsigned vis = 0;     // insertion that found it visible
+};
+struct ExpanderBook {
+  unsigned gen = 0;
+  bool alive = false;
+  bool exact = true;  // plane computed from the vertices (not from the pencil)
+};
+struct ExpanderEntry {
+  double d;
+  int id;
+  unsigned gen;
+  bool operator>(const ExpanderEntry& o) const { return d > o.d; }
+};
+struct ExpanderHorizon {
+  int vis, slot, other;
+};
+template <int D>
+struct ExpanderWork {
+  std::vector<ExpanderTopo<D>> topo;
+  std::vector<ExpanderPlane<D>> plane;
+  std::vector<ExpanderMark> mark;
+  std::vector<ExpanderBook> book;
+  std::vector<std::array<int, D>> cone;  // while visible: the new facet on ridge opposite v[k]
+  std::vector<int> free;
+  std::vector<ExpanderEntry> heap;
+  std::vector<int> visible;
+  std::vector<ExpanderHorizon> horizon;
+  void clear() {
+    topo.clear();
+    plane.clear();
+    mark.clear();
+    book.clear();
+    cone.clear();
+    free.clear();
+    heap.clear();
+    visible.clear();
+    horizon.clear();
+  }
+};
+
 template <int D>
 class Expander {
  public:
-  Expander(const std::vector<Vec<D>>& P, double s) : P_(P), tol_(kHullTol * s), s_(s) {}
+  Expander(const std::vector<Vec<D>>& P, double s, ExpanderWork<D>* work)
+      : P_(P), tol_(kHullTol * s), s_(s), w_(*work) {
+    w_.clear();
+  }
 
   struct Outcome {
     bool ok = false;
@@ -229,41 +288,43 @@ class Expander {
     interior_ /= static_cast<double>(simplex.size());
     // the D+1 facets of the initial simplex: facet k omits simplex[k]
     for (int k = 0; k <= D; ++k) {
-      Facet f;
+      ExpanderTopo<D> t;
       int q = 0;
       for (int j = 0; j <= D; ++j) {
         if (j == k) continue;
-        f.v[q] = simplex[j];
-        f.nb[q] = j;  // the facet across the ridge opposite simplex[j] omits simplex[j]
+        t.v[q] = simplex[j];
+        t.nb[q] = j;  // the facet across the ridge opposite simplex[j] omits simplex[j]
         ++q;
       }
-      if (!plane(&f)) {
+      ExpanderPlane<D> pl;
+      if (!plane(t.v, &pl)) {
         out.message = "initial simplex is degenerate";
         return out;
       }
-      add_facet(f);
+      add_facet(t, pl, true);
     }
     const long max_facets = 4000000;
-    while (!heap_.empty()) {
-      const auto [d, id, gen] = heap_.top();
-      heap_.pop();
-      if (!F_[id].alive || F_[id].gen != gen) continue;
+    while (!w_.heap.empty()) {
+      std::pop_heap(w_.heap.begin(), w_.heap.end(), std::greater<ExpanderEntry>());
+      const ExpanderEntry e = w_.heap.back();
+      w_.heap.pop_back();
+      const int id = e.id;
+      if (!w_.book[id].alive || w_.book[id].gen != e.gen) continue;
       // planes of coned facets come from the pencil of their two parents; recompute the
       // popped facet's plane from its vertices before trusting it
-      if (!F_[id].exact) {
-        Facet& fe = F_[id];
-        const double d_old = fe.d;
-        if (!plane(&fe)) {
+      if (!w_.book[id].exact) {
+        const double d_old = w_.plane[id].d;
+        if (!plane(w_.topo[id].v, &w_.plane[id])) {
           out.message = "degenerate facet while expanding (numerical trouble)";
           return out;
         }
-        fe.exact = true;
-        if (fe.d > d_old + tol_) {
-          heap_.push({fe.d, id, fe.gen});
+        w_.book[id].exact = true;
+        if (w_.plane[id].d > d_old + tol_) {
+          push(w_.plane[id].d, id);
           continue;
         }
       }
-      const Facet& f = F_[id];
+      const ExpanderPlane<D> f = w_.plane[id];
       // support query
       ++out.support_queries;
       int j = 0;
@@ -303,60 +364,65 @@ class Expander {
   bool insert(int j, int id, double vd_start, std::string* message) {
     // facets visible from P_[j], breadth-first from f (the visible set is connected)
     const Vec<D> pj = P_[j];
-    ++stamp_;
+    const unsigned st = ++stamp_;
+    auto& visible = w_.visible;
+    auto& horizon = w_.horizon;
     visible.clear();
     horizon.clear();
     visible.push_back(id);
-    F_[id].stamp = stamp_;
-    F_[id].visible = true;
-    F_[id].vd = vd_start;
+    w_.mark[id] = {vd_start, st, st};
     for (std::size_t a = 0; a < visible.size(); ++a) {
       const int vid = visible[a];
       for (int k = 0; k < D; ++k) {
-        const int nid = F_[vid].nb[k];
-        Facet& nf = F_[nid];
-        if (nf.stamp != stamp_) {
-          nf.stamp = stamp_;
-          nf.vd = nf.u.dot(pj) - nf.d;
-          nf.visible = nf.vd > tol_;
-          if (nf.visible) visible.push_back(nid);
+        const int nid = w_.topo[vid].nb[k];
+        ExpanderMark& m = w_.mark[nid];
+        if (m.stamp != st) {
+          const ExpanderPlane<D>& pl = w_.plane[nid];
+          m.stamp = st;
+          m.vd = pl.u.dot(pj) - pl.d;
+          if (m.vd > tol_) {
+            m.vis = st;
+            visible.push_back(nid);
+          }
         }
-        if (!nf.visible) horizon.push_back({vid, k, nid});
+        if (m.vis != st) horizon.push_back({vid, k, nid});
       }
     }
+    if (w_.cone.size() < w_.topo.size()) w_.cone.resize(w_.topo.size());
     // cone the horizon ridges to the new point
-    for (const Horizon& hz : horizon) {
-      Facet g;
-      const Facet& fv = F_[hz.vis];
-      const Facet& fo = F_[hz.other];
-      g.v = fv.v;
+    for (const ExpanderHorizon& hz : horizon) {
+      ExpanderTopo<D> g;
+      g.v = w_.topo[hz.vis].v;
       g.v[hz.slot] = j;
+      g.nb.fill(-1);
+      g.nb[hz.slot] = hz.other;
       // the hyperplane through the ridge and the new point is in the pencil of the two
       // planes meeting at the ridge: (-b) plane_V + a plane_N, a = dist_V(p) > 0,
       // b = dist_N(p) <= tol
-      const double a = fv.vd, b = fo.vd;
-      Vec<D> u = (-b) * fv.u + a * fo.u;
-      const double nu = u.norm();
+      const ExpanderPlane<D>& pv = w_.plane[hz.vis];
+      const ExpanderPlane<D>& po = w_.plane[hz.other];
+      const double a = w_.mark[hz.vis].vd, b = w_.mark[hz.other].vd;
+      ExpanderPlane<D> pl;
+      pl.u = (-b) * pv.u + a * po.u;
+      const double nu = pl.u.norm();
+      bool exact = false;
       if (nu > 0.25 * (a + std::abs(b))) {
-        g.u = u / nu;
-        g.d = ((-b) * fv.d + a * fo.d) / nu;
-        g.exact = false;
-      } else if (!plane(&g)) {
+        pl.u /= nu;
+        pl.d = ((-b) * pv.d + a * po.d) / nu;
+      } else if (!plane(g.v, &pl)) {
         *message = "degenerate facet while expanding (numerical trouble)";
         return false;
       } else {
-        g.exact = true;
+        exact = true;
       }
-      g.nb.fill(-1);
-      g.nb[hz.slot] = hz.other;
-      const int gid = add_facet(g);
-      F_[hz.vis].cone[hz.slot] = gid;
+      const int gid = add_facet(g, pl, exact);
+      w_.cone[hz.vis][hz.slot] = gid;
       // the horizon neighbour now points to the new facet
-      Facet& o = F_[hz.other];
+      auto& onb = w_.topo[hz.other].nb;
       bool relinked = false;
       for (int k = 0; k < D; ++k)
-        if (o.nb[k] == hz.vis) {
-          o.nb[k] = gid;
+        if (onb[k] == hz.vis) {
+          onb[k] = gid;
           relinked = true;
           break;
         }
@@ -368,10 +434,10 @@ class Expander {
     // link the new facets across their ridges through the new point: for the cone facet
     // on ridge (V minus v_k) and its ridge opposite v_q, rotate around the sub-ridge
     // sigma = V minus {v_k, v_q} through the visible facets to the next horizon ridge
-    for (const Horizon& hz : horizon) {
-      const int gid = F_[hz.vis].cone[hz.slot];
+    for (const ExpanderHorizon& hz : horizon) {
+      const int gid = w_.cone[hz.vis][hz.slot];
       for (int q = 0; q < D; ++q) {
-        if (q == hz.slot || F_[gid].nb[q] >= 0) continue;
+        if (q == hz.slot || w_.topo[gid].nb[q] >= 0) continue;
         // in the current facet: sd = slot of the vertex dropped to cross on, sk = slot of
         // the other vertex outside sigma
         int cur = hz.vis;
@@ -379,16 +445,16 @@ class Expander {
         int sk = hz.slot;
         bool found = false;
         for (int steps = 0; steps < 1000000; ++steps) {
-          const Facet& c = F_[cur];
+          const ExpanderTopo<D>& c = w_.topo[cur];
           const int nxt = c.nb[sd];
-          const Facet& x = F_[nxt];
-          if (!x.visible || x.stamp != stamp_) {
-            const int hid = c.cone[sd];
-            F_[gid].nb[q] = hid;
-            F_[hid].nb[sk] = gid;
+          if (w_.mark[nxt].vis != st) {
+            const int hid = w_.cone[cur][sd];
+            w_.topo[gid].nb[q] = hid;
+            w_.topo[hid].nb[sk] = gid;
             found = true;
             break;
           }
+          const ExpanderTopo<D>& x = w_.topo[nxt];
           const int keep = c.v[sk];
           int t = -1, r2 = -1;
           for (int r = 0; r < D; ++r) {
@@ -410,34 +476,11 @@ class Expander {
     return true;
   }
 
-  struct Facet {
-    std::array<int, D> v{};
-    std::array<int, D> nb{};  // nb[k]: the facet across the ridge opposite v[k]
-    std::array<int, D> cone{};  // while visible: the new facet coned on ridge opposite v[k]
-    Vec<D> u = Vec<D>::Zero();  // outward unit normal
-    double d = 0.0;             // offset: u.x = d on the facet
-    double vd = 0.0;            // signed distance of the point being added (per stamp)
-    unsigned gen = 0;
-    unsigned stamp = 0;
-    bool alive = false;
-    bool visible = false;
-    bool exact = true;  // plane computed from the vertices (not from the pencil)
-  };
-  struct Horizon {
-    int vis, slot, other;
-  };
-  struct Entry {
-    double d;
-    int id;
-    unsigned gen;
-    bool operator>(const Entry& o) const { return d > o.d; }
-  };
-
-  // hyperplane through the facet's vertices, oriented away from the interior point
-  bool plane(Facet* f) const {
+  // hyperplane through the vertices v, oriented away from the interior point
+  bool plane(const std::array<int, D>& v, ExpanderPlane<D>* out) const {
     Eigen::Matrix<double, D, D - 1> A;
-    const Vec<D>& p0 = P_[f->v[0]];
-    for (int k = 1; k < D; ++k) A.col(k - 1) = P_[f->v[k]] - p0;
+    const Vec<D>& p0 = P_[v[0]];
+    for (int k = 1; k < D; ++k) A.col(k - 1) = P_[v[k]] - p0;
     Eigen::HouseholderQR<Eigen::Matrix<double, D, D - 1>> qr(A);
     Vec<D> u = qr.householderQ() * Vec<D>::Unit(D - 1);
     const double nu = u.norm();
@@ -449,51 +492,51 @@ class Expander {
     const double side = u.dot(interior_ - p0);
     if (side > 0.0) u = -u;
     double d = 0.0;
-    for (int k = 0; k < D; ++k) d += u.dot(P_[f->v[k]]);
-    f->u = u;
-    f->d = d / D;
-    return std::isfinite(f->d);
+    for (int k = 0; k < D; ++k) d += u.dot(P_[v[k]]);
+    out->u = u;
+    out->d = d / D;
+    return std::isfinite(out->d);
   }
 
-  int add_facet(const Facet& f) {
+  void push(double d, int id) {
+    w_.heap.push_back({d, id, w_.book[id].gen});
+    std::push_heap(w_.heap.begin(), w_.heap.end(), std::greater<ExpanderEntry>());
+  }
+
+  int add_facet(const ExpanderTopo<D>& t, const ExpanderPlane<D>& pl, bool exact) {
     int id;
-    if (!free_.empty()) {
-      id = free_.back();
-      free_.pop_back();
-      const unsigned g = F_[id].gen + 1;
-      const unsigned st = F_[id].stamp;
-      F_[id] = f;
-      F_[id].gen = g;
-      F_[id].stamp = st;
+    if (!w_.free.empty()) {
+      id = w_.free.back();
+      w_.free.pop_back();
+      w_.topo[id] = t;
+      w_.plane[id] = pl;
+      ++w_.book[id].gen;
     } else {
-      id = static_cast<int>(F_.size());
-      F_.push_back(f);
-      F_[id].gen = 0;
-      F_[id].stamp = 0;
+      id = static_cast<int>(w_.topo.size());
+      w_.topo.push_back(t);
+      w_.plane.push_back(pl);
+      w_.mark.push_back(ExpanderMark{});
+      w_.book.push_back(ExpanderBook{});
     }
-    F_[id].alive = true;
-    F_[id].visible = false;
+    w_.book[id].alive = true;
+    w_.book[id].exact = exact;
     // a facet beyond the best upper bound on the depth is never popped
-    if (F_[id].d <= ub_ + tol_) heap_.push({F_[id].d, id, F_[id].gen});
+    if (pl.d <= ub_ + tol_) push(pl.d, id);
     ++created_;
     return id;
   }
 
   void kill(int id) {
-    F_[id].alive = false;
-    free_.push_back(id);
+    w_.book[id].alive = false;
+    w_.free.push_back(id);
   }
 
   const std::vector<Vec<D>>& P_;
   double tol_;
   double s_;
+  ExpanderWork<D>& w_;
   Vec<D> interior_ = Vec<D>::Zero();
-  std::vector<Facet> F_;
-  std::vector<int> free_;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
   unsigned stamp_ = 0;
-  std::vector<int> visible;
-  std::vector<Horizon> horizon;
   long created_ = 0;
   double ub_ = std::numeric_limits<double>::infinity();  // min support value seen
 };
@@ -544,7 +587,9 @@ DepthResult solve(const std::vector<Eigen::VectorXd>& points) {
     r.direction = -mn.x / dist;
     return r;
   }
-  Expander<D> ex(P, s);
+  // the expander's arrays are reused by every call on this thread
+  thread_local ExpanderWork<D> work;
+  Expander<D> ex(P, s, &work);
   const auto out = ex.run(spread.chosen);
   r.support_queries += out.support_queries;
   r.facets_created = out.facets_created;
