@@ -35,6 +35,14 @@ local ub = graspsim.posture.upper_body(body, {
   palm_normal = { 0.25, 1, 0 }, finger_dir = { 1, -0.25, 0 },
 }, { pelvis_pose = pelvis })
 assert(ub.status == "solved", "upper body: " .. ub.status)
+-- a wrist pose out of reach (1.3 m in front) is screened: unreachable after one Ipopt phase,
+-- the same status as with the four least-squares restarts
+local far = { side = "right", p = { 1.3, -0.20, 0.530 * stature + 0.12 }, palm_normal = { 0, 1, 0 }, finger_dir = { 1, 0, 0 } }
+local screened = graspsim.posture.upper_body(body, far, { pelvis_pose = pelvis })
+local full = graspsim.posture.upper_body(body, far, { pelvis_pose = pelvis, screen_unreachable = false })
+assert(screened.status == "unreachable" and full.status == "unreachable",
+  "far wrist: " .. screened.status .. " / " .. full.status)
+assert(screened.phases == 1 and full.phases > 1, ("far wrist phases %d / %d"):format(screened.phases, full.phases))
 local X_WH = body:hand_pose(ub.q, "right", pelvis)
 local x, y, z = col(X_WH, 1), col(X_WH, 2), col(X_WH, 3)  -- distal, radial (up), dorsal
 local wrist = pos(X_WH)

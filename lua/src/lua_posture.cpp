@@ -338,13 +338,13 @@ WristTarget posture_wrist(lua_State* L, int t) {
 // graspsim.posture.upper_body(body, targets [, options]) -> result
 //   targets: {side, p, palm_normal, finger_dir} or {side, pose = X_WH}, or an array of them;
 //   options: pelvis_pose, start, objective ("displacement" | "discomfort"), use_spine,
-//   tolerance (m), angle_tolerance (rad), max_iterations
+//   tolerance (m), angle_tolerance (rad), max_iterations, screen_unreachable
 int l_posture_upper_body(lua_State* L) {
   return guarded(L, [&] {
     const UpperBodyModel& m = body_check(L, 1);
     check_table(L, 2);
     check_options(L, 3, {"pelvis_pose", "start", "objective", "use_spine", "tolerance",
-                         "angle_tolerance", "max_iterations"});
+                         "angle_tolerance", "max_iterations", "screen_unreachable"});
     std::vector<WristTarget> targets;
     if (lua_rawlen(L, 2) > 0) {
       for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, 2)); ++i) {
@@ -364,6 +364,7 @@ int l_posture_upper_body(lua_State* L) {
     o.position_tolerance = opt_number(L, 3, "tolerance", o.position_tolerance);
     o.orientation_tolerance = opt_number(L, 3, "angle_tolerance", o.orientation_tolerance);
     o.max_iterations = static_cast<int>(opt_integer(L, 3, "max_iterations", o.max_iterations));
+    o.screen_unreachable = opt_boolean(L, 3, "screen_unreachable", o.screen_unreachable);
     const UpperBodyResult r = predict_upper_body_posture(m, targets, o);
     lua_createtable(L, 0, 10);
     lua_pushstring(L, upper_body_status_name(r.status));

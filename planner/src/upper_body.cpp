@@ -623,15 +623,35 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
   // certify) from the spread postures and blends of start and spread; the certified local
   // optimum with the lowest objective is taken. a point counts only when check_kkt certifies it
   // as a local optimum of the same problem and the wrist is within tolerance.
+  bool screened = false;  // see screen_unreachable
+  Eigen::VectorXd miss_q;  // the local searches' nearest miss
   if (options.local_solver) {
     LocalNlpOptions lo;
     lo.kkt.constraint = no.constraint_tolerance;
     // the discomfort measure's limit penalties (power 100) are stiff: more Newton steps
     if (options.objective == BodyObjective::kDiscomfort) lo.max_iterations = 200;
+    // the screen for a clearly unreachable pose: every local run stopped short of the wrist
+    // (kInfeasible) and the nearest of them misses by more than the screen margins
+    bool all_infeasible = true;
+    double miss_best = std::numeric_limits<double>::infinity();
     auto run = [&](const Eigen::VectorXd& s, Eigen::VectorXd* best, double* best_f) {
       const NlpResult rl = solve_nlp_local(p1, s, lo);
       out.iterations += rl.iterations;
-      if (rl.status == NlpStatus::kSolved && evaluate(rl.x) && rl.objective < *best_f) {
+      const bool reached = evaluate(rl.x);
+      if (rl.status != NlpStatus::kInfeasible || reached) all_infeasible = false;
+      double miss = 0.0;
+      bool clear = false;  // some wrist missed by far
+      for (const WristResult& w : out.wrists) {
+        miss += w.position_error + 0.1 * w.orientation_error;
+        clear = clear || w.position_error > kUnreachableScreenPosition ||
+                w.orientation_error > kUnreachableScreenOrientation;
+      }
+      if (!clear) all_infeasible = false;
+      if (miss < miss_best) {
+        miss_best = miss;
+        miss_q = rl.x;
+      }
+      if (rl.status == NlpStatus::kSolved && reached && rl.objective < *best_f) {
         *best_f = rl.objective;
         *best = rl.x;
       }
@@ -670,6 +690,7 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
       out.local_solver_used = true;
       return finish(UpperBodyStatus::kSolved);
     }
+    screened = options.screen_unreachable && all_infeasible && miss_q.size() != 0;
   }
 
   const NlpResult r1 = solve_nlp(p1, x0, no);
@@ -677,6 +698,17 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
   out.iterations += r1.iterations;
   out.solver_status = r1.status;
   if (evaluate(r1.x) && nlp_status_converged(r1.status)) return finish(UpperBodyStatus::kSolved);
+  // a wrist that all seven local searches missed by far and Ipopt's phase 1 did not reach is
+  // not searched again from four more starts (~0.15 s on the mug's unreachable poses; on 300
+  // random wrist poses the local searches alone missed 2 that phase 1 reached, none that only
+  // the further starts reach): q is the nearest miss
+  if (screened) {
+    evaluate(miss_q);
+    out.phases = 1;
+    out.solver_status = NlpStatus::kInfeasible;
+    out.local_solver_used = true;
+    return finish(UpperBodyStatus::kUnreachable);
+  }
 
   // phase 2 (least squares) from the start, then from a few spread arm postures: the error
   // landscape of a 21-DOF chain with limits has local minima

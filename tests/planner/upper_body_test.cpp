@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <random>
 
@@ -157,6 +159,39 @@ TEST(UpperBody, LocalSolverResultIsCertified) {
     }
   }
   EXPECT_GE(local, 8);
+}
+
+// the unreachable screen (local searches only) reports the same status as the full search
+// with Ipopt on random wrist poses around the body, and it does screen some of them
+TEST(UpperBody, UnreachableScreenAgreesWithTheFullSearch) {
+  const UpperBodyModel& m = body();
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.translation() = Eigen::Vector3d(0.0, 0.0, 0.53 * 1.75);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int screened = 0, unreachable = 0;
+  for (int s = 0; s < 24; ++s) {
+    const Eigen::Vector3d p(0.05 + 0.35 * (u(rng) + 1.0), -0.175 + 0.35 * u(rng), 0.93 + 0.45 * u(rng));
+    Eigen::Quaterniond qr(u(rng), u(rng), u(rng), u(rng));
+    qr.normalize();
+    Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+    X_WH.linear() = qr.toRotationMatrix();
+    X_WH.translation() = p;
+    const std::vector<WristTarget> t{wrist_target_from_pose(HandSide::kRight, X_WH)};
+    UpperBodyOptions o;
+    o.X_WP = X_WP;
+    const UpperBodyResult with = predict_upper_body_posture(m, t, o);
+    o.screen_unreachable = false;
+    const UpperBodyResult without = predict_upper_body_posture(m, t, o);
+    EXPECT_EQ(upper_body_status_name(with.status), std::string(upper_body_status_name(without.status))) << "pose " << s;
+    if (without.status == UpperBodyStatus::kUnreachable) ++unreachable;
+    if (with.status == UpperBodyStatus::kUnreachable && with.phases == 1) {
+      ++screened;
+      EXPECT_GT(with.wrists[0].position_error + with.wrists[0].orientation_error, 0.01);
+    }
+  }
+  EXPECT_GE(unreachable, 4);
+  EXPECT_GE(screened, 3);
 }
 
 TEST(UpperBody, BothWristsAtOnce) {

@@ -111,7 +111,16 @@ struct UpperBodyOptions {
   // try phase 1 first with solve_nlp_local (ipopt_problem.h) from the start and a few spread
   // arm postures; a point is used only when check_kkt certifies it, else Ipopt runs
   bool local_solver = true;
+  // with local_solver: a wrist pose that every local search (start, spread postures, blends)
+  // misses by more than 10 mm or 0.1 rad (kUnreachableScreen*) and that Ipopt's phase 1 does
+  // not reach is reported unreachable without the four least-squares restarts (q is the
+  // nearest miss of the local searches). false: the restarts run as well
+  bool screen_unreachable = true;
 };
+
+// the screen's margins: 100x the default tolerances
+inline constexpr double kUnreachableScreenPosition = 0.01;     // m
+inline constexpr double kUnreachableScreenOrientation = 0.1;   // rad
 
 enum class UpperBodyStatus {
   kSolved,       // every wrist target reached within tolerance
