@@ -48,9 +48,14 @@ cut -c1-70 "$out/stdout2" | grep -E '^[0-9]' >"$out/b.txt"
 cmp -s "$out/a.txt" "$out/b.txt" || fail "two runs differ: $(diff "$out/a.txt" "$out/b.txt")"
 
 # a run killed part way leaves no report (and no images) in a new folder; the next run cleans up
-"$exe" plan --out "$out/killed" --k 2 --hold full --quiet >/dev/null 2>&1 &
+# (killed once its progress says the hold test started: the run is then surely not finished)
+"$exe" plan --out "$out/killed" --k 2 --hold full >/dev/null 2>"$out/killed.err" &
 pid=$!
-sleep 1.5
+for _ in $(seq 600); do
+  grep -q "hold test" "$out/killed.err" 2>/dev/null && break
+  sleep 0.05
+done
+grep -q "hold test" "$out/killed.err" || fail "the run to kill never reached its hold test: $(cat "$out/killed.err")"
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 [ ! -e "$out/killed/report.json" ] || fail "a killed run left a report.json"
