@@ -36,10 +36,10 @@ btTransform bt(const Eigen::Isometry3d& X) {
 // cached their boxes with bullet's default 4 cm margin (recalcLocalAabb before setMargin); the
 // boxes are tight now (a compound object's children no longer all overlap every finger), and
 // the thresholds stay those of the grown boxes, which the hold tests were tuned and tested with
-// (docs/physics.md "Contact breaking threshold")
+// (docs/physics.md "Contact breaking threshold and tight boxes")
 constexpr double kBreakingGrowth = 0.04;  // m, bullet's default convex margin
 
-void phys_box_union(const btCollisionShape& shape, const btTransform& X, btVector3* lo, btVector3* hi) {
+void world_box_union(const btCollisionShape& shape, const btTransform& X, btVector3* lo, btVector3* hi) {
   btVector3 a, b;
   shape.getAabb(X, a, b);
   if (shape.getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE) {
@@ -50,13 +50,13 @@ void phys_box_union(const btCollisionShape& shape, const btTransform& X, btVecto
   hi->setMax(b);
 }
 
-double phys_breaking_threshold(const btCollisionShape& shape) {
+double world_breaking_threshold(const btCollisionShape& shape) {
   btVector3 lo(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT), hi = -lo;
   if (shape.isCompound()) {
     const auto& c = static_cast<const btCompoundShape&>(shape);
-    for (int k = 0; k < c.getNumChildShapes(); ++k) phys_box_union(*c.getChildShape(k), c.getChildTransform(k), &lo, &hi);
+    for (int k = 0; k < c.getNumChildShapes(); ++k) world_box_union(*c.getChildShape(k), c.getChildTransform(k), &lo, &hi);
   } else {
-    phys_box_union(shape, btTransform::getIdentity(), &lo, &hi);
+    world_box_union(shape, btTransform::getIdentity(), &lo, &hi);
   }
   const btVector3 centre = 0.5 * (lo + hi);
   return (centre.length() + 0.5 * (hi - lo).length()) * gContactBreakingThreshold;
@@ -64,7 +64,7 @@ double phys_breaking_threshold(const btCollisionShape& shape) {
 
 // a shape with an explicit contact breaking threshold (m)
 template <class Shape>
-class PhysBreakingShape : public Shape {
+class WorldBreakingShape : public Shape {
  public:
   using Shape::Shape;
   btScalar breaking = 0.0;
@@ -278,7 +278,7 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
   // colliders: a compound per link of capsules and convex hulls, relative to the COM
   for (int link = -1; link < n; ++link) {
     const Eigen::Vector3d com = link < 0 ? Eigen::Vector3d::Zero() : a->com_B[link];
-    auto compound = std::make_unique<PhysBreakingShape<btCompoundShape>>();
+    auto compound = std::make_unique<WorldBreakingShape<btCompoundShape>>();
     for (const LinkCapsule& c : capsules) {
       if (c.link != link) continue;
       const Eigen::Vector3d p = to_B(link, c.p0_L) - com, q = to_B(link, c.p1_L) - com;
@@ -308,7 +308,7 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
       a->shapes.push_back(std::move(hull));
     }
     if (compound->getNumChildShapes() == 0) continue;
-    compound->breaking = phys_breaking_threshold(*compound);
+    compound->breaking = world_breaking_threshold(*compound);
     auto col = std::make_unique<btMultiBodyLinkCollider>(a->mb.get(), link);
     col->setCollisionShape(compound.get());
     col->setFriction(friction);
@@ -502,18 +502,18 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
     }
     const Eigen::Isometry3d X_BO = o->X_OB.inverse();
     auto make_hull = [&](const std::vector<Eigen::Vector3d>& pts) {
-      auto hull = std::make_unique<PhysBreakingShape<btConvexHullShape>>();
+      auto hull = std::make_unique<WorldBreakingShape<btConvexHullShape>>();
       for (const auto& v : pts) hull->addPoint(bt(Eigen::Vector3d(X_BO * v)), false);
       // the margin first: recalcLocalAabb caches the local box with the margin of the moment
       hull->setMargin(0.0005);  // bullet's default 4 cm margin would swell small objects
       hull->recalcLocalAabb();
-      hull->breaking = phys_breaking_threshold(*hull);
+      hull->breaking = world_breaking_threshold(*hull);
       return hull;
     };
     if (options.convex_pieces_O.empty()) {
       o->shape = make_hull(mesh.vertices);
     } else {
-      auto compound = std::make_unique<PhysBreakingShape<btCompoundShape>>();
+      auto compound = std::make_unique<WorldBreakingShape<btCompoundShape>>();
       for (size_t k = 0; k < options.convex_pieces_O.size(); ++k) {
         const auto& piece = options.convex_pieces_O[k];
         if (piece.size() < 4)
@@ -523,7 +523,7 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
         compound->addChildShape(btTransform::getIdentity(), hull.get());
         o->pieces.push_back(std::move(hull));
       }
-      compound->breaking = phys_breaking_threshold(*compound);
+      compound->breaking = world_breaking_threshold(*compound);
       o->shape = std::move(compound);
     }
     if (mp) {

@@ -594,6 +594,13 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
     out.comfort = upper_body_comfort(model, q);
     return ok;
   };
+  // the wrists' miss at the last evaluated posture, m + 0.1 m/rad (the unreachable answer
+  // keeps the posture that minimises it)
+  auto miss = [&] {
+    double e = 0.0;
+    for (const WristResult& w : out.wrists) e += w.position_error + 0.1 * w.orientation_error;
+    return e;
+  };
   auto finish = [&](UpperBodyStatus s) {
     out.status = s;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -639,16 +646,14 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
       out.iterations += rl.iterations;
       const bool reached = evaluate(rl.x);
       if (rl.status != NlpStatus::kInfeasible || reached) all_infeasible = false;
-      double miss = 0.0;
       bool clear = false;  // some wrist missed by far
       for (const WristResult& w : out.wrists) {
-        miss += w.position_error + 0.1 * w.orientation_error;
         clear = clear || w.position_error > kUnreachableScreenPosition ||
                 w.orientation_error > kUnreachableScreenOrientation;
       }
       if (!clear) all_infeasible = false;
-      if (miss < miss_best) {
-        miss_best = miss;
+      if (const double e = miss(); e < miss_best) {
+        miss_best = e;
         miss_q = rl.x;
       }
       if (rl.status == NlpStatus::kSolved && reached && rl.objective < *best_f) {
@@ -735,8 +740,7 @@ UpperBodyResult predict_upper_body_posture(const UpperBodyModel& model,
       out.solver_status = r2.status;
       return finish(UpperBodyStatus::kSolved);
     }
-    double err = 0.0;
-    for (const WristResult& w : out.wrists) err += w.position_error + 0.1 * w.orientation_error;
+    const double err = miss();
     if (err < best_error) {
       best_error = err;
       best_x = r2.x;
