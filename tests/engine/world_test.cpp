@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <cmath>
 #include <numbers>
@@ -19,6 +20,39 @@ Eigen::Isometry3d world_test_pose() {
   X.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -0.5, 1.0).normalized()).toRotationMatrix();
   X.translation() = Eigen::Vector3d(0.1, -0.2, 0.9);
   return X;
+}
+
+// a dynamic object's collider box is tight (the hull's 0.5 mm margin, not bullet's default
+// 4 cm: with that every finger was paired with every convex piece of a compound object), also
+// when the object is a compound of pieces; its contact breaking threshold stays bullet's rule
+// on the box grown by 4 cm (docs/physics.md "Contact breaking threshold and tight boxes")
+TEST(World, ObjectColliderBoxIsTightAndKeepsItsBreakingThreshold) {
+  const TriangleMesh box = make_box(Eigen::Vector3d(0.04, 0.04, 0.04));
+  const double half = 0.02 + 2 * 0.0005;  // the cached box and the query each add the margin
+  const double grown = 0.02 * std::sqrt(3.0) * (half + 0.04);  // gContactBreakingThreshold 0.02
+  for (bool pieces : {false, true}) {
+    World world;
+    ObjectOptions o;
+    o.dynamic = true;
+    if (pieces) {
+      // two halves of the box as convex pieces: a compound collider
+      for (double s : {-1.0, 1.0}) {
+        std::vector<Eigen::Vector3d> piece;
+        for (const Eigen::Vector3d& v : box.vertices) piece.push_back(Eigen::Vector3d(s > 0 ? std::max(v.x(), 0.0) : std::min(v.x(), 0.0), v.y(), v.z()));
+        o.convex_pieces_O.push_back(piece);
+      }
+    }
+    const int id = world.add_object(box, o);
+    const btCollisionShape* shape = world.bullet_object(id)->getCollisionShape();
+    ASSERT_EQ(shape->isCompound(), pieces);
+    btVector3 lo, hi;
+    shape->getAabb(btTransform::getIdentity(), lo, hi);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(hi[k], half, 1e-9) << "pieces " << pieces << " axis " << k;
+      EXPECT_NEAR(lo[k], -half, 1e-9) << "pieces " << pieces << " axis " << k;
+    }
+    EXPECT_NEAR(shape->getContactBreakingThreshold(0.02), grown, 1e-9) << "pieces " << pieces;
+  }
 }
 
 TEST(World, BulletLinkFramesMatchTheModelsForwardKinematics) {
