@@ -10,7 +10,10 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -82,9 +85,14 @@ void main() {
 )";
 
 // ---------------------------------------------------------------------------------------------
-// one OSMesa context per thread, created lazily, destroyed at thread exit
+// one OSMesa context per thread, created lazily, destroyed at thread exit. a forked child
+// inherits the thread's pointer but not the rasterizer threads behind it: it leaves the
+// parent's context alone and makes its own
+std::atomic<bool> render_any_context{false};
+
 struct GlContext {
   OSMesaContext context = nullptr;
+  pid_t pid = 0;  // the process that created context
   std::vector<uint8_t> buffer;  // the colour buffer OSMesa draws into (bottom row first)
   int max_width = 0, max_height = 0;
   bool program_tried = false;
@@ -112,7 +120,14 @@ struct GlContext {
 
 GlContext& gl_context() {
   thread_local GlContext gl;
+  if (gl.context != nullptr && gl.pid != ::getpid()) {
+    gl.context = nullptr;  // the parent's (never destroyed here: it is the parent's)
+    gl.program_tried = false;
+    gl.program = 0;
+  }
   if (gl.context == nullptr) {
+    gl.pid = ::getpid();
+    render_any_context = true;
     // rgba, 24-bit depth, no stencil/accum, no sharing: a compatibility-profile context
     gl.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (gl.context == nullptr) throw std::runtime_error("render_scene: OSMesaCreateContextExt failed");
@@ -353,6 +368,8 @@ void draw_background(const Color& bg, double gradient) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+
+bool render_context_made() { return render_any_context; }
 
 Eigen::Vector2i max_render_size() {
   GlContext& gl = gl_context();

@@ -135,6 +135,9 @@ local function plan_argv(o, dir)
   local argv = { graspsim.executable, "plan", o.path, "--out", dir, "--quiet", "--scale", ("%.17g"):format(o.scale) }
   local function pass(name, value) if value ~= nil then argv[#argv + 1] = "--" .. name argv[#argv + 1] = tostring(value) end end
   pass("k", opt.k) pass("count", opt.count) pass("hold", opt.hold) pass("hold-top", opt.hold_top) pass("seed", opt.seed)
+  -- the processors are shared by the plans that run at once: each plan's own worker processes
+  -- get its part of them (one when the batch runs a plan per processor)
+  pass("workers", math.max(1, graspsim.process.cpu_count() // math.max(1, math.min(jobs, #todo))))
   if opt.no_images then argv[#argv + 1] = "--no-images" end
   return argv
 end

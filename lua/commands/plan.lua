@@ -4,7 +4,7 @@
 --               [--count N] [--shapes N] [--kinds power,precision] [--no-refine]
 --               [--hold full|gravity|none] [--hold-top N] [--side right|left] [--preset NAME]
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
---               [--no-images] [--quiet] [--body FILE] [--db FILE]
+--               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
 -- The automatic level of the thesis (Table 3.1): the best-matching hand shape from the
 -- database, its alignments grouped into K candidates (default 4), the upper body reaching each
 -- wrist pose (unreachable or awkward postures are rejected), fingertip refinement, closing the
@@ -21,13 +21,13 @@ local pipeline = require "graspsim.pipeline"
 local usage = "graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K] " ..
   "[--count N] [--shapes N] [--kinds LIST] [--no-refine] [--hold full|gravity|none] [--hold-top N] " ..
   "[--side right|left] [--preset NAME] [--stature M] [--density KG_M3] [--mass KG] [--friction MU] " ..
-  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE]"
+  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]"
 local opt, rest = args.parse({...}, {
   out = "string", units = "string", scale = "number", seed = "integer", k = "integer",
   count = "integer", shapes = "integer", kinds = "string", no_refine = "flag", hold = "string",
   hold_top = "integer", side = "string", preset = "string", stature = "number", density = "number",
   mass = "number", friction = "number", size = "integer", no_images = "flag", quiet = "flag",
-  body = "string", db = "string",
+  body = "string", db = "string", workers = "integer",
 }, usage)
 if #rest > 1 then graspsim.usage_error("expected at most one mesh file, got " .. #rest .. "\nusage: " .. usage) end
 
@@ -46,6 +46,7 @@ check(opt.stature == nil or (opt.stature >= 1.2 and opt.stature <= 2.2), ("--sta
 check(opt.density == nil or opt.density > 0, ("--density must be > 0, got %s"):format(tostring(opt.density)))
 check(opt.mass == nil or opt.mass > 0, ("--mass must be > 0, got %s"):format(tostring(opt.mass)))
 check(opt.friction == nil or opt.friction >= 0, ("--friction must be >= 0, got %s"):format(tostring(opt.friction)))
+check(opt.workers == nil or (opt.workers >= 1 and opt.workers <= 64), ("--workers must be 1..64, got %s"):format(tostring(opt.workers)))
 check(opt.size == nil or (opt.size >= 64 and opt.size <= 2048), ("--size must be 64..2048 px, got %s"):format(tostring(opt.size)))
 local kinds
 if opt.kinds then
@@ -77,14 +78,31 @@ end
 if not object then graspsim.usage_error(oerr) end
 for _, w in ipairs(object.warnings) do io.stderr:write("plan: warning: " .. w .. "\n") end
 
-local plan = pipeline.plan(ctx, object, {
-  count = opt.count, k = opt.k, shapes = opt.shapes, kinds = kinds, refine = not opt.no_refine,
-  hold = opt.hold, hold_top = opt.hold_top, progress = progress,
-})
 local out = opt.out or "out/plan"
+-- the pictures are made while the hold test runs, in a staging folder of the output folder
+-- (removed whatever happens; a killed run's is removed by the next run's write_report)
+local pictures
+if not opt.no_images then
+  local mok, merr = graspsim.mkdir_p(out)
+  if not mok then
+    io.stderr:write(("graspsim: cannot write the report to %s: %s\n"):format(out, tostring(merr)))
+    os.exit(1)
+  end
+  pictures = { dir = graspsim.path_join(out, (".staging-pictures-%d"):format(graspsim.process.pid())), size = opt.size }
+  assert(graspsim.mkdir_p(pictures.dir))
+end
+local ok_plan, plan = pcall(pipeline.plan, ctx, object, {
+  count = opt.count, k = opt.k, shapes = opt.shapes, kinds = kinds, refine = not opt.no_refine,
+  hold = opt.hold, hold_top = opt.hold_top, progress = progress, workers = opt.workers, pictures = pictures,
+})
+if not ok_plan then
+  if pictures then pipeline.remove_tree(pictures.dir) end
+  error(plan, 0)
+end
+if pictures and not plan.pictures then pipeline.remove_tree(pictures.dir) end
 progress("writing the report to " .. out)
 local report, rerr = pipeline.write_report(ctx, object, plan, out, {
-  units = opt.units, scale = opt.scale, size = opt.size, images = not opt.no_images })
+  units = opt.units, scale = opt.scale, size = opt.size, images = not opt.no_images, pictures = plan.pictures })
 if not report then
   io.stderr:write(("graspsim: cannot write the report to %s: %s\n"):format(out, tostring(rerr)))
   os.exit(1)

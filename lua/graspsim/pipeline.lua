@@ -15,6 +15,7 @@
 local la = require "graspsim.linalg"
 
 local M = {}
+local parallel = require "graspsim.parallel"
 
 local function clock() return graspsim.clock() end
 
@@ -435,14 +436,9 @@ end
 
 M.render_defaults = { width = 520, height = 520, closeup = true, hand_path = false }
 
--- the upper body holding the object, seen from the front on the grasping side, to `path`; and
--- a close-up of the hand: to `hand_path` when given, else (closeup) side by side with the body
--- in `path`. -> true | nil, message
-function M.render(ctx, object, cand, path, opts)
-  local o = options(opts, M.render_defaults, "pipeline.render")
-  local t0 = clock()
-  -- one display world per object (building the object's collision tree costs more than a
-  -- picture); the hand moves to each candidate
+-- one display world per object (building the object's collision tree costs more than a
+-- picture); the hand moves to each candidate
+function M.render_world(ctx, object)
   if not object.render_world then
     local w = graspsim.world.new{ gravity = { 0, 0, 0 } }
     object.render_hand = w:add_hand(ctx.hand)
@@ -450,6 +446,16 @@ function M.render(ctx, object, cand, path, opts)
     w:add_object(object.mesh, { pose = object.X_WO, color = { 0.85, 0.75, 0.35 } })
     object.render_world = w
   end
+  return object.render_world
+end
+
+-- the upper body holding the object, seen from the front on the grasping side, to `path`; and
+-- a close-up of the hand: to `hand_path` when given, else (closeup) side by side with the body
+-- in `path`. -> true | nil, message
+function M.render(ctx, object, cand, path, opts)
+  local o = options(opts, M.render_defaults, "pipeline.render")
+  local t0 = clock()
+  M.render_world(ctx, object)
   -- the predicted postures go onto the Bullet multibodies of the hand and the upper body
   local world, hid = object.render_world, object.render_hand
   world:set_hand_pose(hid, cand.X_WH)
@@ -492,6 +498,26 @@ function M.render(ctx, object, cand, path, opts)
   return true
 end
 
+-- the files of candidate `order`'s pictures in dir (before they are named by rank)
+function M.picture_names(dir, order)
+  return graspsim.path_join(dir, ("order_%d.png"):format(order)), graspsim.path_join(dir, ("order_%d_hand.png"):format(order))
+end
+
+-- every candidate's pictures (M.render: the upper body and the hand) into dir, named by
+-- M.picture_names -> {seconds = {[order] = s}, wall = s} | nil, message
+function M.render_candidates(ctx, object, cands, dir, opts)
+  local o = opts or {}
+  local t0 = clock()
+  local seconds = {}
+  for _, c in ipairs(cands) do
+    local body, hand = M.picture_names(dir, c.order)
+    local ok, err = M.render(ctx, object, c, body, { width = o.size, height = o.size, hand_path = hand })
+    if not ok then return nil, err end
+    seconds[c.order] = c.times.render
+  end
+  return { seconds = seconds, wall = clock() - t0 }
+end
+
 -- ---------------------------------------------------------------------------------------------
 -- the automatic level (Table 3.1, level 1)
 
@@ -513,6 +539,13 @@ M.plan_defaults = {
   relax_threshold = 1.25, -- the second pass's factor on distance_threshold (false: no second pass)
   objective = "discomfort", reject_uncomfortable = false,
   reach_min_cos = 0.0,    -- the reach prior (M.reach_filter); false: off
+  -- processes for the per-candidate stages (upper body, fingertips, closing); false: the
+  -- processors, at most 4 (graspsim.parallel). The results do not depend on it
+  workers = false,
+  -- {dir = path, size = px}: render the candidates' pictures into dir while the hold test runs
+  -- (M.render_candidates, in a worker process); write_report(..., {pictures = plan.pictures})
+  -- then uses them. false: write_report renders them
+  pictures = false,
 }
 
 -- candidates first: usable ones (reachable, comfortable, touching), then by hold result,
@@ -618,15 +651,23 @@ function M.plan(ctx, object, opts)
     plan.times.cluster = plan.times.cluster + clusters.seconds
     -- the upper body for every group; the k best postures over all shapes go on (reachable
     -- and comfortable first, then by discomfort, then by group size)
-    say(("upper body for %d wrist poses"):format(#clusters.groups))
     for _, grp in ipairs(clusters.groups) do
       plan.clusters.groups[#plan.clusters.groups + 1] = grp
       local cand = M.candidate(ctx, object, a.shape, a.alignments[grp.medoid], grp.size)
       cand.order = #pool + 1
-      M.upper_body(ctx, object, cand, { objective = o.objective, reject_uncomfortable = o.reject_uncomfortable })
       pool[#pool + 1] = cand
     end
   end
+  -- the upper body for every group (independent solves, in worker processes)
+  local workers = o.workers or parallel.default_workers()
+  say(("upper body for %d wrist poses (%d processes)"):format(#pool, math.max(1, math.min(workers, #pool))))
+  local t_body = clock()
+  local body_opts = { objective = o.objective, reject_uncomfortable = o.reject_uncomfortable }
+  pool = parallel.map(pool, function(cand)
+    M.upper_body(ctx, object, cand, body_opts)
+    return cand
+  end, workers)
+  plan.times.upper_body = clock() - t_body
   table.sort(pool, function(a, b)
     local ua, ub = #a.reasons == 0, #b.reasons == 0
     if ua ~= ub then return ua end
@@ -639,33 +680,62 @@ function M.plan(ctx, object, opts)
     return a.order < b.order
   end)
   plan.pool = #pool
-  plan.times.upper_body = 0
-  for _, c in ipairs(pool) do plan.times.upper_body = plan.times.upper_body + c.body.seconds end
   plan.pool_usable = 0
   for _, c in ipairs(pool) do if #c.reasons == 0 then plan.pool_usable = plan.pool_usable + 1 end end
   local keep = o.k == 0 and math.max(1, #plan.clusters.groups // math.max(1, o.pool)) or o.k
-  for i = 1, math.min(keep, #pool) do
-    local cand = pool[i]
-    if not cand.failed then
-      say(("candidate %d: %sclosing, quality"):format(i, o.refine and "fingertips, " or ""))
-      if o.refine then M.refine(ctx, object, cand) end
-      M.close(ctx, object, cand)
-      M.quality(ctx, object, cand)
-    end
-    plan.candidates[#plan.candidates + 1] = cand
+  for i = 1, math.min(keep, #pool) do plan.candidates[i] = pool[i] end
+  -- fingertips and closing per candidate (independent, in worker processes; each stage's time
+  -- is its wall time), then the quality
+  local function each(stage, fn)
+    local t = clock()
+    plan.candidates = parallel.map(plan.candidates, function(cand)
+      if not cand.failed then fn(cand) end
+      return cand
+    end, workers)
+    plan.times[stage] = clock() - t
   end
+  local n_cand = #plan.candidates
+  if o.refine then
+    say(("fingertips of %d candidates"):format(n_cand))
+    each("refine", function(cand) M.refine(ctx, object, cand) end)
+  end
+  say(("closing %d candidates, quality"):format(n_cand))
+  each("close", function(cand) M.close(ctx, object, cand) end)
+  local t_quality = clock()
+  for _, cand in ipairs(plan.candidates) do
+    if not cand.failed then M.quality(ctx, object, cand) end
+  end
+  plan.times.quality = clock() - t_quality
   rank_candidates(plan.candidates)
 
-  -- the hold test on the best candidates (it is the slow stage)
-  for i, cand in ipairs(plan.candidates) do
-    if i <= o.hold_top and cand.closed and not cand.failed then
-      say(("candidate %d: hold test (%s)"):format(cand.order, o.hold))
-      M.hold(ctx, object, cand, { tests = o.hold })
-    else
-      cand.hold = cand.hold or { status = "skipped", reason = cand.failed and "an earlier stage failed"
-        or (cand.closed and "not among the best " .. o.hold_top or "not closed"), seconds = 0 }
-    end
+  -- the pictures in a worker process while the hold test runs (they show the postures, which
+  -- the hold test does not change; write_report names them by rank). Not once this process
+  -- has a renderer: a forked child must not use it
+  local pictures
+  if o.pictures and #plan.candidates > 0 and not graspsim.image.renderer_started() then
+    local cands, dir, size = plan.candidates, o.pictures.dir, o.pictures.size
+    pictures = parallel.spawn(function() return M.render_candidates(ctx, object, cands, dir, { size = size }) end)
+    if pictures then say(("pictures of %d candidates (while the hold test runs)"):format(#cands)) end
   end
+
+  -- the hold test on the best candidates (it is the slow stage)
+  local hold_ok, hold_err = pcall(function()
+    for i, cand in ipairs(plan.candidates) do
+      if i <= o.hold_top and cand.closed and not cand.failed then
+        say(("candidate %d: hold test (%s)"):format(cand.order, o.hold))
+        M.hold(ctx, object, cand, { tests = o.hold })
+      else
+        cand.hold = cand.hold or { status = "skipped", reason = cand.failed and "an earlier stage failed"
+          or (cand.closed and "not among the best " .. o.hold_top or "not closed"), seconds = 0 }
+      end
+    end
+  end)
+  if pictures then
+    local ok, r = parallel.join(pictures)
+    -- a failed picture worker is not fatal here: write_report renders them again (and reports)
+    if ok then plan.pictures = { dir = o.pictures.dir, seconds = r.seconds, wall = r.wall } end
+  end
+  if not hold_ok then error(hold_err, 0) end
   rank_candidates(plan.candidates)
 
   local usable = 0
@@ -825,6 +895,12 @@ local function html_report(report)
   return table.concat(h, "\n")
 end
 
+local function readable(path)
+  local f = io.open(path, "rb")
+  if f then f:close() end
+  return f ~= nil
+end
+
 -- remove a directory tree (files and sub-directories)
 local function remove_tree(path)
   local entries = graspsim.list_dir(path)
@@ -853,7 +929,8 @@ function M.report(ctx, object, plan, opts)
       times[stage] = ms(s)
     end
   end
-  times.total = ms((plan.times.total or 0) + (plan.times.render or 0))
+  times.total = ms((plan.times.total or 0) + (plan.times.report_pictures or 0))
+  times.report_pictures = nil
   local info = object.info
   return {
     graspsim = graspsim.version, seed = ctx.seed, status = plan.status, message = plan.message or graspsim.json_null,
@@ -882,40 +959,69 @@ function M.write_report(ctx, object, plan, dir, opts)
   if not ok then return nil, err end
   -- leftovers of an interrupted run
   for _, e in ipairs(graspsim.list_dir(dir) or {}) do
-    if e:match("^%.staging%-") then remove_tree(graspsim.path_join(dir, e)) end
+    local p = graspsim.path_join(dir, e)
+    if e:match("^%.staging%-") and not (o.pictures and o.pictures.dir == p) then remove_tree(p) end
   end
   local stage = graspsim.path_join(dir, (".staging-%d"):format(math.floor((clock() % 1e6) * 1e6)))
   ok, err = graspsim.mkdir_p(stage)
   if not ok then return nil, err end
   local t0 = clock()
   local images = {}
+  local pre = o.pictures
+  local function fail(message)
+    remove_tree(stage)
+    if pre then remove_tree(pre.dir) end
+    return nil, message
+  end
+  local used_pre = false
   if o.images ~= false then
+    -- the pictures made during the plan (M.plan's pictures option) when there are all of them,
+    -- else rendered now
+    local have = pre ~= nil
     for _, c in ipairs(plan.candidates) do
-      local name = ("candidate_%d.png"):format(c.rank)
-      local hand = ("candidate_%d_hand.png"):format(c.rank)
-      local rok, rerr = M.render(ctx, object, c, graspsim.path_join(stage, name), { width = o.size, height = o.size,
-        hand_path = graspsim.path_join(stage, hand) })
-      if not rok then remove_tree(stage) return nil, rerr end
-      c.image, c.hand_image = name, hand
+      if have and c.order and pre.seconds[c.order] then
+        local body, hand = M.picture_names(pre.dir, c.order)
+        have = readable(body) and readable(hand)
+      else
+        have = false
+      end
+    end
+    for _, c in ipairs(plan.candidates) do
+      local name, hname = ("candidate_%d.png"):format(c.rank), ("candidate_%d_hand.png"):format(c.rank)
+      local mok, merr
+      if have then
+        local body, hand = M.picture_names(pre.dir, c.order)
+        mok, merr = os.rename(body, graspsim.path_join(stage, name))
+        if mok then mok, merr = os.rename(hand, graspsim.path_join(stage, hname)) end
+        c.times.render = pre.seconds[c.order]
+      else
+        mok, merr = M.render(ctx, object, c, graspsim.path_join(stage, name),
+          { width = o.size, height = o.size, hand_path = graspsim.path_join(stage, hname) })
+      end
+      if not mok then return fail(merr) end
+      used_pre = have
+      c.image, c.hand_image = name, hname
       images[#images + 1] = { name = name, label = ("%d: %s, %s"):format(c.rank, c.shape, c.status) }
-      images[#images + 1] = { name = hand, label = ("%d: the hand"):format(c.rank) }
+      images[#images + 1] = { name = hname, label = ("%d: the hand"):format(c.rank) }
     end
     if #images > 0 then
       local paths, labels = {}, {}
       for i, im in ipairs(images) do paths[i] = graspsim.path_join(stage, im.name) labels[i] = im.label end
       local sok, serr = graspsim.image.contact_sheet(graspsim.path_join(stage, "candidates.png"), paths, labels,
         math.min(4, #paths))
-      if not sok then remove_tree(stage) return nil, serr end
+      if not sok then return fail(serr) end
     end
   end
-  plan.times.render = clock() - t0
+  -- the end-to-end time counts only what was not done during the hold test
+  plan.times.report_pictures = clock() - t0
+  plan.times.render = plan.times.report_pictures + (used_pre and pre.wall or 0)
   local report = M.report(ctx, object, plan, o)
   local files = {}
   for _, im in ipairs(images) do files[#files + 1] = im.name end
   if #images > 0 then files[#files + 1] = "candidates.png" end
   ok, err = graspsim.write_file_atomic(graspsim.path_join(stage, "report.html"), html_report(report))
   if ok then ok, err = graspsim.write_file_atomic(graspsim.path_join(stage, "report.json"), graspsim.json_encode(report, { indent = 1 })) end
-  if not ok then remove_tree(stage) return nil, err end
+  if not ok then return fail(err) end
   files[#files + 1] = "report.html"
   files[#files + 1] = "report.json"
   -- the previous report's candidate images that the new one does not have
@@ -923,7 +1029,7 @@ function M.write_report(ctx, object, plan, dir, opts)
   for _, f in ipairs(files) do keep[f] = true end
   for _, f in ipairs(files) do
     local rok, rerr = os.rename(graspsim.path_join(stage, f), graspsim.path_join(dir, f))
-    if not rok then remove_tree(stage) return nil, rerr end
+    if not rok then return fail(rerr) end
   end
   for _, e in ipairs(graspsim.list_dir(dir) or {}) do
     if (e:match("^candidate_%d+%.png$") or e:match("^candidate_%d+_hand%.png$")) and not keep[e] then
@@ -931,6 +1037,7 @@ function M.write_report(ctx, object, plan, dir, opts)
     end
   end
   remove_tree(stage)
+  if pre then remove_tree(pre.dir) end
   return report
 end
 

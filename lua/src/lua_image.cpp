@@ -1,5 +1,6 @@
-// graspsim.image: PNG contact sheets. Thin wrappers over image.h.
+// graspsim.image: PNG contact sheets. Thin wrappers over image.h and render.h.
 #include <graspsim/engine/image.h>
+#include <graspsim/engine/render.h>
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
 
@@ -34,7 +35,15 @@ int l_image_contact_sheet(lua_State* L) {
   });
 }
 
-const luaL_Reg kImageFuncs[] = {{"contact_sheet", l_image_contact_sheet}, {nullptr, nullptr}};
+// graspsim.image.renderer_started() -> whether this process has made a render context (after
+// that, forked workers must not render: graspsim.parallel)
+int l_image_renderer_started(lua_State* L) {
+  lua_pushboolean(L, render_context_made() ? 1 : 0);
+  return 1;
+}
+
+const luaL_Reg kImageFuncs[] = {
+    {"contact_sheet", l_image_contact_sheet}, {"renderer_started", l_image_renderer_started}, {nullptr, nullptr}};
 
 }  // namespace
 

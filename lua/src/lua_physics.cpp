@@ -85,7 +85,8 @@ json phys_hold(const HoldResult& h) {
                   {"rotation_deg", r.rotation_deg},
                   {"fail_time", r.fail_time},
                   {"run_time", r.run_time},
-                  {"stopped_at_rest", r.stopped_at_rest}});
+                  {"stopped_at_rest", r.stopped_at_rest},
+                  {"wall_ms", r.wall_ms}});
   }
   json q = nullptr;
   if (h.quality) {
@@ -112,6 +113,7 @@ json phys_hold(const HoldResult& h) {
           {"weakest_held", h.weakest_held},
           {"min_ramp_fraction", h.min_ramp_fraction},
           {"wall_ms", h.wall_ms},
+          {"settle_ms", h.settle_ms},
           {"warnings", h.warnings}};
 }
 

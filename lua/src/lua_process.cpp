@@ -5,16 +5,26 @@
 //   graspsim.process.wait([pid]) -> {pid, code, signal} | nil, message (no child left)
 //   graspsim.process.cpu_count() -> n (online processors, >= 1)
 //   graspsim.process.pid() -> this process's id
+//   graspsim.process.fork() -> pid, fd (parent: the child's id and the read end of a pipe from
+//       it) | 0, fd (child: the write end) | nil, message. Used by graspsim.parallel to run
+//       independent pieces of work (Ipopt solves, closings) in worker processes.
+//   graspsim.process.write(fd, s) -> true | nil, message (all of s)
+//   graspsim.process.read(fd) -> s | nil, message (everything until the writer closes; closes fd)
+//   graspsim.process.exit_now(code) (_exit: no atexit handlers, no destructors, no flushing;
+//       what a forked worker must do, as it shares the parent's files and GL context)
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
 #include <graspsim/planner/error.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -101,6 +111,83 @@ int l_cpu_count(lua_State* L) {
   return 1;
 }
 
+// graspsim.process.fork() -> pid, fd | 0, fd | nil, message
+int l_fork(lua_State* L) {
+  return fallible(L, [&] {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw gs::InputError(std::string("fork: pipe: ") + std::strerror(errno));
+    // buffered output would be written twice (once by each process)
+    std::fflush(nullptr);
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      const int e = errno;
+      ::close(fds[0]);
+      ::close(fds[1]);
+      throw gs::InputError(std::string("fork: ") + std::strerror(e));
+    }
+    if (pid == 0) {
+      // a worker dies with its parent (a killed plan leaves no worker writing into its folder)
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(1);
+      ::close(fds[0]);
+      lua_pushinteger(L, 0);
+      lua_pushinteger(L, fds[1]);
+    } else {
+      ::close(fds[1]);
+      lua_pushinteger(L, pid);
+      lua_pushinteger(L, fds[0]);
+    }
+    return 2;
+  });
+}
+
+// graspsim.process.write(fd, s) -> true | nil, message
+int l_write(lua_State* L) {
+  return fallible(L, [&] {
+    const int fd = static_cast<int>(check_integer(L, 1));
+    size_t n = 0;
+    const char* s = luaL_checklstring(L, 2, &n);
+    while (n > 0) {
+      const ssize_t k = ::write(fd, s, n);
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) throw gs::InputError(std::string("write: ") + std::strerror(errno));
+      s += k;
+      n -= static_cast<size_t>(k);
+    }
+    lua_pushboolean(L, 1);
+    return 1;
+  });
+}
+
+// graspsim.process.read(fd) -> s | nil, message; closes fd
+int l_read(lua_State* L) {
+  return fallible(L, [&] {
+    const int fd = static_cast<int>(check_integer(L, 1));
+    std::string out;
+    char buf[1 << 16];
+    for (;;) {
+      const ssize_t k = ::read(fd, buf, sizeof buf);
+      if (k < 0 && errno == EINTR) continue;
+      if (k < 0) {
+        const int e = errno;
+        ::close(fd);
+        throw gs::InputError(std::string("read: ") + std::strerror(e));
+      }
+      if (k == 0) break;
+      out.append(buf, static_cast<size_t>(k));
+    }
+    ::close(fd);
+    lua_pushlstring(L, out.data(), out.size());
+    return 1;
+  });
+}
+
+[[noreturn]] int l_exit_now(lua_State* L) {
+  const int code = static_cast<int>(luaL_optinteger(L, 1, 0));
+  ::_exit(code);
+}
+
 int l_pid(lua_State* L) {
   lua_pushinteger(L, ::getpid());
   return 1;
@@ -110,7 +197,9 @@ int l_pid(lua_State* L) {
 
 void open_process(lua_State* L) {
   static const luaL_Reg funcs[] = {
-      {"spawn", l_spawn}, {"wait", l_wait}, {"cpu_count", l_cpu_count}, {"pid", l_pid}, {nullptr, nullptr}};
+      {"spawn", l_spawn}, {"wait", l_wait}, {"cpu_count", l_cpu_count}, {"pid", l_pid},
+      {"fork", l_fork},   {"write", l_write}, {"read", l_read},           {"exit_now", l_exit_now},
+      {nullptr, nullptr}};
   register_module(L, "process", funcs);
 }
 

@@ -51,6 +51,10 @@ struct RenderOptions {
 /// @throws std::runtime_error if the OSMesa context cannot be created.
 Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions& options = {});
 
+/// Whether this process has created an OSMesa context (on any thread). A process that forks
+/// after that should not render in the child: the child makes a context of its own, but the
+/// parent's renderer threads are not there and Mesa's shared state was copied mid-use.
+bool render_context_made();
 /// The largest image width and height OSMesa can render here (queried from OSMesa once).
 Eigen::Vector2i max_render_size();
 
