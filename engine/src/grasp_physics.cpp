@@ -129,8 +129,8 @@ std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMes
            static_cast<int>(std::floor(g.z()))}]
         .push_back(t);
   }
-  std::unique_ptr<MeshDistance> dist;
-  if (props.closed) dist = std::make_unique<MeshDistance>(mesh);
+  std::shared_ptr<const MeshDistance> dist;
+  if (props.closed) dist = shared_mesh_distance(mesh);
   std::vector<std::vector<Eigen::Vector3d>> pieces;
   // the patch's vertices once each (a vertex is shared by ~6 triangles; the hull computer's
   // cost grows with its input), in the order of first use
@@ -410,7 +410,8 @@ Eigen::Isometry3d place_hand(const HandModel& model, const Eigen::VectorXd& q, c
   const Eigen::Vector3d y = z.cross(x);
   Eigen::Matrix3d R;
   R << x, y, z;
-  const MeshDistance dist(object);
+  const std::shared_ptr<const MeshDistance> dist_shared = shared_mesh_distance(object);
+  const MeshDistance& dist = *dist_shared;
   const bool closed = dist.closed();
   KinematicState st;
   forward_kinematics(model.tree, q, &st);

@@ -150,7 +150,7 @@ struct World::ObjectBody {
   std::unique_ptr<btCollisionShape> shape;
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
-  std::unique_ptr<MeshDistance> distance;  // built on first use
+  std::shared_ptr<const MeshDistance> distance;  // on first use (shared_mesh_distance)
 };
 
 World::World(const WorldOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
@@ -569,7 +569,7 @@ const TriangleMesh& World::object_mesh(int id) const { return object(id).mesh; }
 
 const MeshDistance& World::object_distance(int id) {
   ObjectBody& o = object(id);
-  if (!o.distance) o.distance = std::make_unique<MeshDistance>(o.mesh);
+  if (!o.distance) o.distance = shared_mesh_distance(o.mesh);
   return *o.distance;
 }
 

@@ -36,7 +36,7 @@ struct LuaObject {
   std::shared_ptr<const TriangleMesh> mesh;
   std::vector<SurfaceSample> samples;
   std::unique_ptr<ObjectFeatureIndex> features;
-  std::unique_ptr<MeshDistance> distance;
+  std::shared_ptr<const MeshDistance> distance;
 };
 
 LuaDatabase& db_check(lua_State* L, int idx) { return check_object<LuaDatabase>(L, idx, kDatabaseClass); }
@@ -220,7 +220,7 @@ int l_object(lua_State* L) {
     FeatureOptions fo;
     fo.distance_scale = opt_number(L, 2, "distance_scale", fo.distance_scale);
     o->features = std::make_unique<ObjectFeatureIndex>(o->samples, fo);
-    o->distance = std::make_unique<MeshDistance>(*mesh);
+    o->distance = shared_mesh_distance(*mesh);
     push_object(L, kObjectClass, std::move(o));
     return 1;
   });

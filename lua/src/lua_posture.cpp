@@ -166,13 +166,13 @@ int l_posture_fingers(lua_State* L) {
     o.tip_sensor_shrink = opt_number(L, 3, "tip_sensor_shrink", o.tip_sensor_shrink);
     o.sensors_inside_capsules = opt_boolean(L, 3, "sensors_inside_capsules", o.sensors_inside_capsules);
     o.max_iterations = static_cast<int>(opt_integer(L, 3, "max_iterations", o.max_iterations));
-    std::optional<MeshDistance> dist;
+    std::shared_ptr<const MeshDistance> dist;
     if (has_option(L, 3, "object")) {
       lua_getfield(L, 3, "object");
       const auto mesh = check_mesh_shared(L, lua_gettop(L));
       lua_pop(L, 1);
-      dist.emplace(*mesh);
-      o.obstacle = &*dist;
+      dist = shared_mesh_distance(*mesh);
+      o.obstacle = dist.get();
       o.X_WO = opt_transform(L, 3, "object_pose", Eigen::Isometry3d::Identity());
     }
     const FingerPostureResult r = predict_finger_posture(hands, targets, o);

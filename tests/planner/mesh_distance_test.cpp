@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <thread>
 #include <tuple>
 
 namespace gs {
@@ -210,6 +211,43 @@ TEST(MeshDistance, MoveKeepsTheQuery) {
   MeshDistance md(make_box(Vector3d(0.1, 0.1, 0.1)));
   MeshDistance moved(std::move(md));
   EXPECT_NEAR(moved.query(Vector3d(0.1, 0, 0)).distance, 0.05, 1e-12);
+}
+
+// the shared cache: one structure per mesh content (whatever the name or the copy), rebuilt
+// for other content, answering as a fresh one; safe from several threads
+TEST(MeshDistance, SharedCacheGivesOneStructurePerMeshContent) {
+  TriangleMesh box = make_box(Vector3d(0.2, 0.1, 0.06));
+  box.name = "box a";
+  TriangleMesh copy = box;
+  copy.name = "box b";
+  const auto a = shared_mesh_distance(box);
+  const auto b = shared_mesh_distance(copy);
+  EXPECT_EQ(a.get(), b.get());
+  // one vertex moved by 1e-12 m is another mesh
+  TriangleMesh moved = box;
+  moved.vertices[3].x() += 1e-12;
+  const auto c = shared_mesh_distance(moved);
+  EXPECT_NE(a.get(), c.get());
+  // the same answers as a structure of its own
+  const MeshDistance fresh(box);
+  for (const Vector3d& p : {Vector3d(0.3, 0.0, 0.0), Vector3d(0.01, 0.02, 0.0), Vector3d(-0.1, 0.2, 0.1)}) {
+    EXPECT_EQ(a->query(p).signed_distance, fresh.query(p).signed_distance);
+    EXPECT_EQ(a->query(p).triangle, fresh.query(p).triangle);
+  }
+  // four other meshes push it out: a new one is built (the old one lives while it is held)
+  for (int i = 1; i <= 4; ++i) shared_mesh_distance(make_sphere(0.01 * i, 2));
+  const auto d = shared_mesh_distance(box);
+  EXPECT_NE(a.get(), d.get());
+  EXPECT_EQ(d.get(), shared_mesh_distance(copy).get());
+  // threads asking at once get one structure
+  const TriangleMesh s = make_sphere(0.07, 3);
+  std::shared_ptr<const MeshDistance> t1, t2;
+  std::thread x([&] { t1 = shared_mesh_distance(s); });
+  std::thread y([&] { t2 = shared_mesh_distance(s); });
+  x.join();
+  y.join();
+  EXPECT_EQ(t1.get(), t2.get());
+  EXPECT_THROW(shared_mesh_distance(TriangleMesh{}), InputError);
 }
 
 }  // namespace

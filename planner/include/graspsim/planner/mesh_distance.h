@@ -89,8 +89,17 @@ class MeshDistance {
   double grid_spacing() const;
 
  private:
+  friend std::shared_ptr<const MeshDistance> shared_mesh_distance(const TriangleMesh& mesh);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// the distance structure of mesh from a process-wide cache of the last 4 meshes asked for, by
+// content (the same vertices and triangles; the name does not matter), built on a miss. The
+// stages of a plan each need the object's (the fingertip refinement, the closing, the hold
+// test), and so do the copies of the mesh that worlds keep; one build and one lazily built
+// grid and voxel classification serve them all. Thread-safe.
+// @throws InputError as the constructor
+std::shared_ptr<const MeshDistance> shared_mesh_distance(const TriangleMesh& mesh);
 
 }  // namespace gs
