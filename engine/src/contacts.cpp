@@ -88,7 +88,6 @@ std::vector<WorldContact> world_contacts(World& world, int hand, int object, con
   if (!(options.touch_tolerance >= 0.0) || !(options.merge_radius >= 0.0))
     throw InputError("contact options: touch_tolerance and merge_radius must be >= 0");
   const HandModel& model = world.hand_model(hand);
-  btMultiBody* mb = world.bullet_hand(hand);
   btRigidBody* body = world.bullet_object(object);
   std::vector<WorldContact> raw;
 
@@ -104,13 +103,13 @@ std::vector<WorldContact> world_contacts(World& world, int hand, int object, con
       const bool object_is_a = a == body;
       if (!object_is_a && b != body) continue;
       const btCollisionObject* other = object_is_a ? b : a;
-      const auto* col = btMultiBodyLinkCollider::upcast(const_cast<btCollisionObject*>(other));
-      if (col == nullptr || col->m_multiBody != mb) continue;
+      const int link = world.hand_collider_link(hand, other);
+      if (link < -1) continue;
       for (int k = 0; k < man->getNumContacts(); ++k) {
         const btManifoldPoint& pt = man->getContactPoint(k);
         if (pt.getDistance() > options.touch_tolerance) continue;
         WorldContact c;
-        c.link = col->m_link;
+        c.link = link;
         c.link_name = contacts_link_name(model, c.link);
         c.source = ContactSource::kManifold;
         c.p_W = contacts_eig(object_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());

@@ -714,10 +714,10 @@ struct PhysHoldWorld {
       world->set_hand_motors(hand, q, torque);
       return;
     }
-    btMultiBody* mb = world->bullet_hand(hand);
     if (motors.empty()) {
       for (int j = 0; j < static_cast<int>(q.size()); ++j) {
-        motors.push_back(std::make_unique<PhysMotor>(mb, j));
+        const auto [mb, link] = world->bullet_hand_joint(hand, j);
+        motors.push_back(std::make_unique<PhysMotor>(mb, link));
         world->bullet_world()->addMultiBodyConstraint(motors.back().get());
       }
     }
@@ -761,6 +761,7 @@ PhysHoldWorld phys_hold_world(const HandModel& model, const Eigen::Isometry3d& X
   HandBodyOptions ho;
   ho.friction = options.hand_friction;
   ho.density = options.hand_density;
+  ho.chains = options.hand_chains;
   w.hand = world.add_hand(model, X_WH, ho);
   world.set_hand_posture(w.hand, q);
   ObjectOptions oo;
@@ -777,15 +778,16 @@ PhysHoldWorld phys_hold_world(const HandModel& model, const Eigen::Isometry3d& X
   // stable for any k) and torsional friction (the soft-finger model: a contact patch resists
   // spinning about its normal). bullet combines stiffnesses in series (the object stays rigid)
   // and spinning frictions as a product (the object's is set to 1, so the hand's applies).
-  btMultiBody* mb = world.bullet_hand(w.hand);
   auto soften = [&](btCollisionObject* c) {
     if (c == nullptr) return;
     if (options.contact_stiffness > 0.0) c->setContactStiffnessAndDamping(options.contact_stiffness, options.contact_damping);
     c->setSpinningFriction(options.torsional_friction);
     c->setRollingFriction(options.rolling_friction);
   };
-  soften(mb->getBaseCollider());
-  for (int l = 0; l < mb->getNumLinks(); ++l) soften(mb->getLink(l).m_collider);
+  for (btMultiBody* mb : world.bullet_hand_bodies(w.hand)) {
+    soften(mb->getBaseCollider());
+    for (int l = 0; l < mb->getNumLinks(); ++l) soften(mb->getLink(l).m_collider);
+  }
   world.bullet_object(w.obj)->setSpinningFriction(1.0);
   world.bullet_object(w.obj)->setRollingFriction(1.0);
   world.forget_contacts();
@@ -1018,17 +1020,24 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   const int settle_steps = options.settle_time > 0.0 ? steps(options.settle_time) : 0;
   double worst_t = 0.0, worst_r = 0.0;
   const int ramp_steps = std::max(1, static_cast<int>(0.6 * settle_steps));
+  // the speed at the end is the mean over the last rest_window (the motion across it over its
+  // length): the speed of one step also counts a jitter in place (a wrap's skin springs
+  // vibrate the object by fractions of a millimetre), which the runs start without anyway
+  const int window = std::clamp(steps(options.rest_window), 1, std::max(1, settle_steps));
+  std::vector<Eigen::Isometry3d> poses{world.object_pose(obj)};
+  poses.reserve(static_cast<size_t>(settle_steps) + 1);
   for (int i = 0; i < settle_steps; ++i) {
     drive(std::min(1.0, static_cast<double>(i + 1) / ramp_steps));
-    const Eigen::Isometry3d X_before = world.object_pose(obj);
     world.step();
-    const Eigen::Isometry3d X_after = world.object_pose(obj);
-    const auto [dp, dr] = phys_motion(X_WO, X_after);
+    poses.push_back(world.object_pose(obj));
+    const auto [dp, dr] = phys_motion(X_WO, poses.back());
     worst_t = std::max(worst_t, dp);
     worst_r = std::max(worst_r, dr);
-    const auto [vp, vr] = phys_motion(X_before, X_after);
-    res.settle_speed = vp / dt;
-    res.settle_angular_speed_deg = vr / dt;
+  }
+  if (settle_steps > 0) {
+    const auto [vp, vr] = phys_motion(poses[poses.size() - 1 - static_cast<size_t>(window)], poses.back());
+    res.settle_speed = vp / (window * dt);
+    res.settle_angular_speed_deg = vr / (window * dt);
   }
   res.settle_translation = worst_t;
   res.settle_rotation_deg = worst_r;

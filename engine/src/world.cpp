@@ -15,6 +15,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -108,16 +109,39 @@ double world_prism_volume(const HandConvex& c) {
 
 }  // namespace
 
+// the colliders of one articulation (hand or upper body) carry its tag (user index 2, from 1)
+// and their link (user index, -1 = base): the pair filter keeps its chains from colliding
+// with each other the way one multibody keeps its own links apart
+struct WorldPairFilter : btOverlapFilterCallback {
+  std::function<bool(int tag, int link_a, int link_b)> collide;
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) ||
+        !(p1->m_collisionFilterGroup & p0->m_collisionFilterMask))
+      return false;
+    const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
+    if (a == nullptr || b == nullptr || a->getUserIndex2() <= 0 || a->getUserIndex2() != b->getUserIndex2()) return true;
+    return collide(a->getUserIndex2(), a->getUserIndex(), b->getUserIndex());
+  }
+};
+
 struct World::Impl {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
+  WorldPairFilter filter;
 };
 
-// a fixed-base multibody built from a kinematic tree: a hand or an upper body
+// fixed-base multibodies built from a kinematic tree: a hand (one per chain from the base, or
+// one for the whole tree) or an upper body (one)
 struct World::Articulation {
-  std::unique_ptr<btMultiBody> mb;
+  std::vector<std::unique_ptr<btMultiBody>> mbs;  // mbs[0] has the base collider
+  std::vector<btMultiBody*> mb_ptrs;
+  std::vector<int> link_mb, link_local;  // per link: its multibody and its index there
+  std::vector<int> parent;               // per link: its parent link (-1 = base)
+  bool self_collision = false;
+  int tag = 0;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
@@ -163,6 +187,14 @@ World::World(const WorldOptions& options) : options_(options), impl_(std::make_u
                                                          &impl_->solver, &impl_->config);
   dynamics_->setGravity(bt(options.gravity_W));
   dynamics_->getSolverInfo().m_numIterations = options.solver_iterations;
+  impl_->filter.collide = [this](int tag, int la, int lb) {
+    const Articulation& a = *articulations_[static_cast<std::size_t>(tag - 1)];
+    if (!a.self_collision) return false;
+    // a link and its parent never collide (bullet's rule inside one multibody); across chains
+    // the only such pair is the base and a chain's root link
+    return !((la >= 0 && a.parent[la] == lb) || (lb >= 0 && a.parent[lb] == la));
+  };
+  dynamics_->getPairCache()->setOverlapFilterCallback(&impl_->filter);
 }
 
 World::~World() {
@@ -173,7 +205,7 @@ World::~World() {
       if (c) dynamics_->removeMultiBodyConstraint(c.get());
     for (auto& c : h.limits) dynamics_->removeMultiBodyConstraint(c.get());
     for (auto& c : h.colliders) dynamics_->removeCollisionObject(c.get());
-    dynamics_->removeMultiBody(h.mb.get());
+    for (auto& mb : h.mbs) dynamics_->removeMultiBody(mb.get());
   };
   for (auto& b : bodies_) remove(*b);
   for (auto& h : hands_) remove(*h);
@@ -194,7 +226,19 @@ World::ObjectBody& World::object(int id) const {
 }
 
 const HandModel& World::hand_model(int id) const { return hand(id).model; }
-btMultiBody* World::bullet_hand(int id) { return hand(id).mb.get(); }
+const std::vector<btMultiBody*>& World::bullet_hand_bodies(int id) const { return hand(id).mb_ptrs; }
+
+std::pair<btMultiBody*, int> World::bullet_hand_joint(int id, int joint) const {
+  const HandBody& h = hand(id);
+  if (joint < 0 || joint >= h.model.num_joints()) throw InputError("hand joint " + std::to_string(joint) + " does not exist");
+  return {h.mb_ptrs[static_cast<std::size_t>(h.link_mb[joint])], h.link_local[joint]};
+}
+
+int World::hand_collider_link(int id, const btCollisionObject* c) const {
+  const HandBody& h = hand(id);
+  if (c == nullptr || c->getUserIndex2() != h.tag) return -2;
+  return c->getUserIndex();
+}
 btRigidBody* World::bullet_object(int id) { return object(id).body.get(); }
 
 // builds the fixed-base multibody of tree with its base at X_WB into a: one revolute link per
@@ -202,8 +246,34 @@ btRigidBody* World::bullet_object(int id) { return object(id).body.get(); }
 // 1 g), box inertia, joint limit constraints
 void World::build_articulation(const KinematicTree& tree, const std::vector<LinkCapsule>& capsules,
                                const std::vector<LinkHull>& hulls, const Eigen::Isometry3d& X_WB,
-                               double density, double friction, bool self_collision, Articulation* a) {
+                               double density, double friction, bool self_collision, bool chains,
+                               Articulation* a) {
   const int n = tree.num_joints();
+  // the chains: a link whose parent is the base starts one (all in one when not chains)
+  a->link_mb.assign(n, 0);
+  a->link_local.assign(n, 0);
+  a->parent.resize(n);
+  std::vector<int> chain_size(1, 0);
+  for (int i = 0; i < n; ++i) {
+    const int p = tree.joints[i].parent;
+    if (p >= i) throw InputError("kinematic tree: joint " + std::to_string(i) + " has parent " + std::to_string(p) +
+                                 " (parents must come first)");
+    a->parent[i] = p;
+    int c = 0;
+    if (chains) {
+      if (p < 0) {
+        c = chain_size[0] == 0 && i == 0 ? 0 : static_cast<int>(chain_size.size());
+        if (c == static_cast<int>(chain_size.size())) chain_size.push_back(0);
+      } else {
+        c = a->link_mb[p];
+      }
+    }
+    a->link_mb[i] = c;
+    a->link_local[i] = chain_size[c]++;
+  }
+  a->self_collision = self_collision;
+  articulations_.push_back(a);
+  a->tag = static_cast<int>(articulations_.size());
   // geometry of each link expressed in its bullet frame B_i = J_i Rz(theta0 + s q); the
   // DH link frame is L_i = B_i C_i, so a point p_L sits at C_i p_L in B_i
   a->C.resize(n);
@@ -253,9 +323,12 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
   double base_kg;
   btVector3 base_inertia;
   link_mass(-1, &base_kg, &base_inertia);
-  a->mb = std::make_unique<btMultiBody>(n, base_kg, base_inertia, /*fixedBase=*/true,
-                                        /*canSleep=*/false);
-  a->mb->setBaseWorldTransform(bt(X_WB));
+  for (int size : chain_size) {
+    a->mbs.push_back(std::make_unique<btMultiBody>(size, base_kg, base_inertia, /*fixedBase=*/true,
+                                                   /*canSleep=*/false));
+    a->mbs.back()->setBaseWorldTransform(bt(X_WB));
+    a->mb_ptrs.push_back(a->mbs.back().get());
+  }
   for (int i = 0; i < n; ++i) {
     const KinematicJoint& j = tree.joints[i];
     const int p = j.parent;
@@ -267,13 +340,16 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     double kg;
     btVector3 inertia;
     link_mass(i, &kg, &inertia);
-    a->mb->setupRevolute(i, kg, inertia, p, bt_quat(R_PB.transpose()),
-                         btVector3(0, 0, j.sign), bt(Eigen::Vector3d(K.translation() - parent_com)),
-                         bt(a->com_B[i]), /*disableParentCollision=*/true);
+    a->mb_ptrs[a->link_mb[i]]->setupRevolute(a->link_local[i], kg, inertia, p < 0 ? -1 : a->link_local[p],
+                                             bt_quat(R_PB.transpose()), btVector3(0, 0, j.sign),
+                                             bt(Eigen::Vector3d(K.translation() - parent_com)), bt(a->com_B[i]),
+                                             /*disableParentCollision=*/true);
   }
-  a->mb->finalizeMultiDof();
-  a->mb->setHasSelfCollision(self_collision);
-  dynamics_->addMultiBody(a->mb.get());
+  for (btMultiBody* mb : a->mb_ptrs) {
+    mb->finalizeMultiDof();
+    mb->setHasSelfCollision(self_collision);
+    dynamics_->addMultiBody(mb);
+  }
 
   // colliders: a compound per link of capsules and convex hulls, relative to the COM
   for (int link = -1; link < n; ++link) {
@@ -309,21 +385,41 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     }
     if (compound->getNumChildShapes() == 0) continue;
     compound->breaking = world_breaking_threshold(*compound);
-    auto col = std::make_unique<btMultiBodyLinkCollider>(a->mb.get(), link);
+    btMultiBody* mb = a->mb_ptrs[link < 0 ? 0 : a->link_mb[link]];
+    const int local = link < 0 ? -1 : a->link_local[link];
+    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, local);
     col->setCollisionShape(compound.get());
     col->setFriction(friction);
+    col->setUserIndex(link);
+    col->setUserIndex2(a->tag);
     a->shapes.push_back(std::move(compound));
     dynamics_->addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
                                   btBroadphaseProxy::AllFilter);
-    if (link < 0) a->mb->setBaseCollider(col.get());
-    else a->mb->getLink(link).m_collider = col.get();
+    if (local < 0) mb->setBaseCollider(col.get());
+    else mb->getLink(local).m_collider = col.get();
+    a->colliders.push_back(std::move(col));
+  }
+
+  // every chain but the first gets a base collider that collides with nothing: bullet groups
+  // constraints by the islands of the colliders they act on, and a constraint on a chain's
+  // root link without geometry (the zero-length link of a 2-DOF joint) whose base had none
+  // would report no island and never be solved
+  for (std::size_t k = 1; k < a->mb_ptrs.size(); ++k) {
+    auto shape = std::make_unique<btSphereShape>(1e-4);
+    auto col = std::make_unique<btMultiBodyLinkCollider>(a->mb_ptrs[k], -1);
+    col->setCollisionShape(shape.get());
+    col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    col->setWorldTransform(bt(X_WB));
+    dynamics_->addCollisionObject(col.get(), 0, 0);
+    a->mb_ptrs[k]->setBaseCollider(col.get());
+    a->shapes.push_back(std::move(shape));
     a->colliders.push_back(std::move(col));
   }
 
   // joint limits
   for (int i = 0; i < n; ++i) {
-    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(a->mb.get(), i, tree.joints[i].lower,
-                                                               tree.joints[i].upper);
+    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(a->mb_ptrs[a->link_mb[i]], a->link_local[i],
+                                                               tree.joints[i].lower, tree.joints[i].upper);
     dynamics_->addMultiBodyConstraint(c.get());
     a->limits.push_back(std::move(c));
   }
@@ -341,7 +437,7 @@ int World::add_hand(const HandModel& model, const Eigen::Isometry3d& X_WH,
   std::vector<LinkHull> hulls;
   for (const HandConvex& c : h->model.convexes) hulls.push_back({c.link, c.points_L, world_prism_volume(c)});
   build_articulation(h->model.tree, capsules, hulls, X_WH, options.density, options.friction,
-                     options.self_collision, h.get());
+                     options.self_collision, options.chains, h.get());
   hands_.push_back(std::move(h));
   const int id = static_cast<int>(hands_.size()) - 1;
   set_hand_posture(id, model.neutral());
@@ -357,7 +453,7 @@ int World::add_body(const UpperBodyModel& model, const Eigen::Isometry3d& X_WP, 
   std::vector<LinkCapsule> capsules;
   for (const BodySegment& c : b->model.segments) capsules.push_back({c.link, c.p0_L, c.p1_L, c.radius});
   build_articulation(b->model.tree, capsules, {}, X_WP, options.density, options.friction,
-                     /*self_collision=*/false, b.get());
+                     /*self_collision=*/false, /*chains=*/false, b.get());
   bodies_.push_back(std::move(b));
   const int id = static_cast<int>(bodies_.size()) - 1;
   set_body_posture(id, model.neutral);
@@ -374,11 +470,13 @@ void world_sync_colliders(btMultiBody* mb) {
   mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
 }
 
-// sets the joints of a multibody built from tree to q (rad) at rest, after checking the size
-// and the limits; what ("hand", "upper-body") and label(i) name the joint in messages
+// sets the joints of the multibodies built from tree to q (rad) at rest, after checking the
+// size and the limits; what ("hand", "upper-body") and label(i) name the joint in messages.
+// joint i is link link_local[i] of mbs[link_mb[i]]
 template <class Label>
-void world_set_joints(btMultiBody* mb, const KinematicTree& tree, const Eigen::VectorXd& q, const char* what,
-                      Label label) {
+void world_set_joints(const std::vector<btMultiBody*>& mbs, const std::vector<int>& link_mb,
+                      const std::vector<int>& link_local, const KinematicTree& tree, const Eigen::VectorXd& q,
+                      const char* what, Label label) {
   const int n = tree.num_joints();
   if (q.size() != n)
     throw InputError(std::string(what) + " posture has " + std::to_string(q.size()) + " angles, the " + what +
@@ -394,40 +492,45 @@ void world_set_joints(btMultiBody* mb, const KinematicTree& tree, const Eigen::V
     }
   }
   for (int i = 0; i < n; ++i) {
-    mb->setJointPos(i, q[i]);
-    mb->setJointVel(i, 0.0);
+    btMultiBody* mb = mbs[static_cast<std::size_t>(link_mb[i])];
+    mb->setJointPos(link_local[i], q[i]);
+    mb->setJointVel(link_local[i], 0.0);
   }
-  world_sync_colliders(mb);
+  for (btMultiBody* mb : mbs) world_sync_colliders(mb);
 }
 
-Eigen::VectorXd world_joints(const btMultiBody* mb, int n) {
-  Eigen::VectorXd q(n);
-  for (int i = 0; i < n; ++i) q[i] = mb->getJointPos(i);
+Eigen::VectorXd world_joints(const std::vector<btMultiBody*>& mbs, const std::vector<int>& link_mb,
+                             const std::vector<int>& link_local) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(link_mb.size()));
+  for (std::size_t i = 0; i < link_mb.size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = mbs[static_cast<std::size_t>(link_mb[i])]->getJointPos(link_local[i]);
   return q;
 }
 }  // namespace
 
 void World::set_hand_posture(int id, const Eigen::VectorXd& q) {
   HandBody& h = hand(id);
-  world_set_joints(h.mb.get(), h.model.tree, q, "hand",
+  world_set_joints(h.mb_ptrs, h.link_mb, h.link_local, h.model.tree, q, "hand",
                    [&](int i) { return h.model.tree.joints[i].name + " (" + h.model.labels[i] + ")"; });
 }
 
 Eigen::VectorXd World::hand_posture(int id) const {
   const HandBody& h = hand(id);
-  return world_joints(h.mb.get(), h.model.num_joints());
+  return world_joints(h.mb_ptrs, h.link_mb, h.link_local);
 }
 
 void World::set_hand_pose(int id, const Eigen::Isometry3d& X_WH) {
   if (!X_WH.matrix().allFinite()) throw InputError("hand pose is not finite");
   HandBody& h = hand(id);
-  h.mb->setBaseWorldTransform(bt(X_WH));
-  h.mb->setBaseVel(btVector3(0, 0, 0));
-  h.mb->setBaseOmega(btVector3(0, 0, 0));
-  world_sync_colliders(h.mb.get());
+  for (btMultiBody* mb : h.mb_ptrs) {
+    mb->setBaseWorldTransform(bt(X_WH));
+    mb->setBaseVel(btVector3(0, 0, 0));
+    mb->setBaseOmega(btVector3(0, 0, 0));
+    world_sync_colliders(mb);
+  }
 }
 
-Eigen::Isometry3d World::hand_pose(int id) const { return eig(hand(id).mb->getBaseWorldTransform()); }
+Eigen::Isometry3d World::hand_pose(int id) const { return eig(hand(id).mb_ptrs[0]->getBaseWorldTransform()); }
 
 Eigen::Isometry3d World::hand_link_pose(int id, int link) const {
   const HandBody& h = hand(id);
@@ -439,7 +542,8 @@ Eigen::Isometry3d World::hand_link_pose(int id, int link) const {
 // the DH link frame of a link: its COM frame from bullet, shifted back to the pivot, times the
 // DH constant part
 Eigen::Isometry3d World::link_frame(const Articulation& a, int link) {
-  Eigen::Isometry3d X_WBcom = eig(a.mb->getLink(link).m_cachedWorldTransform);
+  Eigen::Isometry3d X_WBcom =
+      eig(a.mb_ptrs[static_cast<std::size_t>(a.link_mb[link])]->getLink(a.link_local[link]).m_cachedWorldTransform);
   Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
   shift.translation() = -a.com_B[link];
   return X_WBcom * shift * a.C[link];
@@ -451,19 +555,19 @@ World::UpperBody& World::body(int id) const {
 }
 
 const UpperBodyModel& World::body_model(int id) const { return body(id).model; }
-btMultiBody* World::bullet_body(int id) { return body(id).mb.get(); }
+btMultiBody* World::bullet_body(int id) { return body(id).mb_ptrs[0]; }
 
 void World::set_body_posture(int id, const Eigen::VectorXd& q) {
   UpperBody& b = body(id);
-  world_set_joints(b.mb.get(), b.model.tree, q, "upper-body", [&](int i) { return b.model.tree.joints[i].name; });
+  world_set_joints(b.mb_ptrs, b.link_mb, b.link_local, b.model.tree, q, "upper-body", [&](int i) { return b.model.tree.joints[i].name; });
 }
 
 Eigen::VectorXd World::body_posture(int id) const {
   const UpperBody& b = body(id);
-  return world_joints(b.mb.get(), b.model.num_joints());
+  return world_joints(b.mb_ptrs, b.link_mb, b.link_local);
 }
 
-Eigen::Isometry3d World::body_pose(int id) const { return eig(body(id).mb->getBaseWorldTransform()); }
+Eigen::Isometry3d World::body_pose(int id) const { return eig(body(id).mb_ptrs[0]->getBaseWorldTransform()); }
 
 Eigen::Isometry3d World::body_link_pose(int id, int link) const {
   const UpperBody& b = body(id);
@@ -615,7 +719,8 @@ void World::set_hand_motors(int id, const Eigen::VectorXd& q_target, const Eigen
       continue;
     }
     if (!m) {
-      m = std::make_unique<btMultiBodyJointMotor>(h.mb.get(), i, 0.0, max_torque_Nm[i] * options_.time_step);
+      m = std::make_unique<btMultiBodyJointMotor>(h.mb_ptrs[static_cast<std::size_t>(h.link_mb[i])], h.link_local[i],
+                                                  0.0, max_torque_Nm[i] * options_.time_step);
       dynamics_->addMultiBodyConstraint(m.get());
     }
     // kp = kd = 1: the motor asks for the velocity that reaches the target in one step, so it

@@ -420,6 +420,33 @@ void expect_power_grasp_holds(const AlignedGrasp& g) {
   EXPECT_LT(loose.gravity_held, 5) << g.mesh.name << " with the fingers opened by 30 deg";
 }
 
+// the hand as five finger chains (the default) and as one multibody: with the palm fixed the
+// other fingers' entries of a row's jacobian and response are exact zeros, so the full hold
+// test gives bit for bit the same numbers on a wrap
+TEST(GraspPhysics, FingerChainsHoldLikeOneMultibody) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  HoldOptions chains;
+  HoldOptions one;
+  one.hand_chains = false;
+  const HoldResult a = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, chains);
+  const HoldResult b = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, one);
+  EXPECT_TRUE(a.settled);
+  EXPECT_EQ(a.settled, b.settled);
+  EXPECT_EQ(a.gravity_held, b.gravity_held);
+  EXPECT_EQ(a.grip_force, b.grip_force);
+  EXPECT_EQ(a.settle_translation, b.settle_translation);
+  ASSERT_EQ(a.results.size(), b.results.size());
+  ASSERT_GE(a.results.size(), 19u);
+  for (size_t i = 0; i < a.results.size(); ++i) {
+    EXPECT_EQ(a.results[i].held, b.results[i].held) << a.results[i].name;
+    EXPECT_EQ(a.results[i].held_value, b.results[i].held_value) << a.results[i].name;
+    EXPECT_EQ(a.results[i].translation, b.results[i].translation) << a.results[i].name;
+    EXPECT_EQ(a.results[i].rotation_deg, b.results[i].rotation_deg) << a.results[i].name;
+    EXPECT_EQ(a.results[i].run_time, b.results[i].run_time) << a.results[i].name;
+  }
+}
+
 TEST(GraspPhysics, PlannerWrapOfA20mmCylinderHolds) {
   expect_power_grasp_holds(AlignedGrasp(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter"));
 }

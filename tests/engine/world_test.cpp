@@ -4,7 +4,11 @@
 #include <graspsim/planner/mesh_io.h>
 #include <graspsim/planner/mesh_primitives.h>
 
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <btBulletDynamicsCommon.h>
@@ -73,9 +77,35 @@ TEST(World, BulletLinkFramesMatchTheModelsForwardKinematics) {
     }
     EXPECT_LT((world.hand_posture(id) - q).norm(), 1e-12);
   }
-  // the multibody has one revolute link per DOF
-  EXPECT_EQ(world.bullet_hand(id)->getNumLinks(), 25);
-  EXPECT_EQ(world.bullet_hand(id)->getLink(7).m_jointType, btMultibodyLink::eRevolute);
+  // one fixed-base multibody per finger chain, one revolute link per DOF; every joint maps to
+  // its own link, the palm collider on the first
+  const std::vector<btMultiBody*>& mbs = world.bullet_hand_bodies(id);
+  EXPECT_EQ(mbs.size(), 5u);
+  int links = 0;
+  for (btMultiBody* mb : mbs) {
+    EXPECT_TRUE(mb->hasFixedBase());
+    links += mb->getNumLinks();
+  }
+  EXPECT_EQ(links, 25);
+  EXPECT_NE(mbs[0]->getBaseCollider(), nullptr);
+  std::set<std::pair<btMultiBody*, int>> seen;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const auto [mb, link] = world.bullet_hand_joint(id, j);
+    EXPECT_EQ(mb->getLink(link).m_jointType, btMultibodyLink::eRevolute);
+    seen.insert({mb, link});
+    if (mb->getLink(link).m_collider != nullptr) {
+      EXPECT_EQ(world.hand_collider_link(id, mb->getLink(link).m_collider), j);
+    }
+  }
+  EXPECT_EQ(seen.size(), 25u);
+  EXPECT_EQ(world.hand_collider_link(id, mbs[0]->getBaseCollider()), -1);
+  // the whole hand as one multibody on request
+  HandBodyOptions one;
+  one.chains = false;
+  const int single = world.add_hand(model, Eigen::Isometry3d::Identity(), one);
+  ASSERT_EQ(world.bullet_hand_bodies(single).size(), 1u);
+  EXPECT_EQ(world.bullet_hand_bodies(single)[0]->getNumLinks(), 25);
+  EXPECT_EQ(world.hand_collider_link(single, mbs[0]->getBaseCollider()), -2);
 }
 
 TEST(World, HandOnRealMeshBuildsAndStepsWithoutNan) {

@@ -144,7 +144,8 @@ struct HoldOptions {
   // protocol (times in s of simulated time)
   double settle_time = 0.25;   // gravity off, motors squeeze; then the reference pose is taken
   // settling succeeds when the object stayed within these bounds of its start pose (the squeeze
-  // may shift it into its equilibrium) and is at rest at the end (m, deg, m/s, deg/s)
+  // may shift it into its equilibrium) and is at rest at the end: its mean speed over the last
+  // rest_window below the speed bounds (m, deg, m/s, deg/s)
   double settle_max_translation = 0.02;
   double settle_max_rotation_deg = 20.0;
   double settle_max_speed = 0.02;
@@ -183,6 +184,10 @@ struct HoldOptions {
   // the joint motors as one-sided rows (the same numbers as bullet's btMultiBodyJointMotor,
   // ~8% fewer instructions; false: bullet's motors, for comparison; docs/physics.md "Speed")
   bool one_sided_motors = true;
+  // the hand as one multibody per finger chain (HandBodyOptions::chains: the same dynamics,
+  // each solver row spans one finger's joints; bench outcomes identical, ~1.5x less CPU;
+  // false: the whole hand as one multibody, for comparison; docs/physics.md "Speed")
+  bool hand_chains = true;
   // the disturbance runs are independent (each starts from the settled state in a Bullet world
   // of its own) and run on up to this many threads (>= 1); the numbers do not depend on it
   int threads = 2;
@@ -217,7 +222,7 @@ struct HoldResult {
   // settling under the squeeze (gravity off)
   bool settled = false;  // the object stayed within the thresholds while the fingers squeezed
   double settle_translation = 0.0, settle_rotation_deg = 0.0;  // largest during settling
-  double settle_speed = 0.0, settle_angular_speed_deg = 0.0;    // at the end (m/s, deg/s)
+  double settle_speed = 0.0, settle_angular_speed_deg = 0.0;    // at the end, mean over rest_window (m/s, deg/s)
   std::vector<WorldContact> contacts;  // after settling, with normal forces (N)
   double grip_force = 0.0;             // sum of the contact normal forces after settling, N
   std::optional<QualityResult> quality;  // from the closed grasp's contacts (weakest direction)

@@ -16,6 +16,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 class btMultiBodyDynamicsWorld;
@@ -23,6 +24,7 @@ namespace gs {
 class MeshDistance;
 }
 class btMultiBody;
+class btCollisionObject;
 class btRigidBody;
 
 namespace gs {
@@ -40,6 +42,11 @@ struct HandBodyOptions {
   double friction = 0.8;          // skin on most objects
   bool self_collision = false;    // collisions between links of one hand (off: the palm
                                   // prisms and knuckle capsules overlap by design)
+  // one fixed-base multibody per chain from the palm (the five fingers; the first carries the
+  // palm) instead of one for the whole hand. with the palm fixed the fingers do not move each
+  // other, so the dynamics are the same, but each solver row then spans one finger's joints
+  // instead of the whole hand's 31 degrees of freedom (docs/physics.md "Speed")
+  bool chains = true;
 };
 
 struct BodyOptions {
@@ -145,7 +152,13 @@ class World {
 
   // escape hatches for the engine's own modules (contacts, physics checks)
   btMultiBodyDynamicsWorld* bullet_world() { return dynamics_.get(); }
-  btMultiBody* bullet_hand(int hand);
+  // the hand's multibodies (one, or one per chain: HandBodyOptions::chains; the first has the
+  // palm as its base collider), and the multibody and link index of hand joint (= link) j
+  const std::vector<btMultiBody*>& bullet_hand_bodies(int hand) const;
+  std::pair<btMultiBody*, int> bullet_hand_joint(int hand, int joint) const;
+  // the hand link (-1: the palm) that collision object c belongs to, or -2 when c is not one
+  // of the hand's colliders
+  int hand_collider_link(int hand, const btCollisionObject* c) const;
   btRigidBody* bullet_object(int object);
   btMultiBody* bullet_body(int body);
 
@@ -168,7 +181,7 @@ class World {
   };
   void build_articulation(const KinematicTree& tree, const std::vector<LinkCapsule>& capsules,
                           const std::vector<LinkHull>& hulls, const Eigen::Isometry3d& X_WB, double density,
-                          double friction, bool self_collision, Articulation* a);
+                          double friction, bool self_collision, bool chains, Articulation* a);
   static Eigen::Isometry3d link_frame(const Articulation& a, int link);
   WorldOptions options_;
   std::unique_ptr<Impl> impl_;
@@ -176,6 +189,7 @@ class World {
   std::vector<std::unique_ptr<HandBody>> hands_;
   std::vector<std::unique_ptr<UpperBody>> bodies_;
   std::vector<std::unique_ptr<ObjectBody>> objects_;
+  std::vector<const Articulation*> articulations_;  // by collider tag - 1 (the pair filter)
   std::deque<TriangleMesh> scene_storage_;
   double time_ = 0.0;
 
