@@ -18,7 +18,9 @@ local pipeline = require "graspsim.pipeline"
 local function run(jobs, rep)
   local dir = graspsim.path_join(out, ("jobs%d_run%d"):format(jobs, rep))
   pipeline.remove_tree(dir)
-  local argv = { graspsim.executable, "batch", list, "--out", dir, "--jobs", tostring(jobs), "--hold", hold, "--no-images" }
+  -- one process per plan (--workers 1): the scaling with processes, not within a plan
+  local argv = { graspsim.executable, "batch", list, "--out", dir, "--jobs", tostring(jobs), "--hold", hold, "--no-images",
+    "--workers", "1" }
   if opt.k then argv[#argv + 1] = "--k" argv[#argv + 1] = tostring(opt.k) end
   assert(graspsim.mkdir_p(out))
   local t0 = graspsim.clock()
@@ -65,7 +67,7 @@ local function ceiling(copies, rep)
     local dir = graspsim.path_join(out, ("ceiling%d_%d_%d"):format(copies, rep, c))
     pipeline.remove_tree(dir)
     local argv = { graspsim.executable, "plan", mesh, "--scale", scale, "--out", dir, "--hold", hold,
-                   "--no-images", "--quiet" }
+                   "--no-images", "--quiet", "--workers", "1" }
     pids[c] = assert(graspsim.process.spawn(argv, { stdout = dir .. ".stdout", stderr = dir .. ".stderr" }))
   end
   for _, pid in ipairs(pids) do assert(graspsim.process.wait(pid)) end

@@ -2,13 +2,14 @@
 --
 -- graspsim batch LIST [--out DIR] [--jobs N] [--shard I/N] [--retry-failed]
 --                     [--k K] [--count N] [--hold full|gravity|none] [--hold-top N]
---                     [--seed N] [--no-images]
+--                     [--seed N] [--no-images] [--workers N]
 -- LIST is a text file with one mesh per line, `PATH [SCALE]` (SCALE: file units -> m,
 -- default 1; relative paths are relative to the list file; `#` starts a comment), or a
 -- directory (every .obj, .stl and .off file in it, scale 1).
 -- Each object runs `graspsim plan` in its own process (Ipopt here is not thread-safe), N at a
 -- time (default: the number of processors), largest mesh file first, with its report in
--- DIR/objects/<index>_<name>/.
+-- DIR/objects/<index>_<name>/. Each plan runs its candidates in --workers processes (default:
+-- the processors divided by the plans running at once).
 -- As each object finishes, one JSON line is appended to DIR/results.jsonl (with --shard I/N:
 -- DIR/results-<I>-of-<N>.jsonl): {index, object, scale, status ("ok" | "no_grasp" |
 -- "failed"), exit_code, message, best candidate, seconds, report}. A rerun skips the objects
@@ -20,16 +21,17 @@
 local args = require "graspsim.args"
 
 local usage = "graspsim batch LIST [--out DIR] [--jobs N] [--shard I/N] [--retry-failed] [--k K] [--count N] " ..
-  "[--hold full|gravity|none] [--hold-top N] [--seed N] [--no-images]"
+  "[--hold full|gravity|none] [--hold-top N] [--seed N] [--no-images] [--workers N]"
 local opt, rest = args.parse({...}, {
   out = "string", jobs = "integer", shard = "string", retry_failed = "flag", k = "integer", count = "integer",
-  hold = "string", hold_top = "integer", seed = "integer", no_images = "flag",
+  hold = "string", hold_top = "integer", seed = "integer", no_images = "flag", workers = "integer",
 }, usage)
 if #rest ~= 1 then graspsim.usage_error("expected one list file or directory\nusage: " .. usage) end
 local function fail(msg) graspsim.usage_error(msg .. "\nusage: " .. usage) end
 
 local jobs = opt.jobs or graspsim.process.cpu_count()
 if jobs < 1 or jobs > 256 then fail(("--jobs must be 1..256, got %d"):format(jobs)) end
+if opt.workers and (opt.workers < 1 or opt.workers > 64) then fail(("--workers must be 1..64, got %d"):format(opt.workers)) end
 local shard_i, shard_n = 0, 1
 if opt.shard then
   local i, n = opt.shard:match("^(%d+)/(%d+)$")
@@ -136,8 +138,8 @@ local function plan_argv(o, dir)
   local function pass(name, value) if value ~= nil then argv[#argv + 1] = "--" .. name argv[#argv + 1] = tostring(value) end end
   pass("k", opt.k) pass("count", opt.count) pass("hold", opt.hold) pass("hold-top", opt.hold_top) pass("seed", opt.seed)
   -- the processors are shared by the plans that run at once: each plan's own worker processes
-  -- get its part of them (one when the batch runs a plan per processor)
-  pass("workers", math.max(1, graspsim.process.cpu_count() // math.max(1, math.min(jobs, #todo))))
+  -- get its part of them (one when the batch runs a plan per processor), unless --workers
+  pass("workers", opt.workers or math.max(1, graspsim.process.cpu_count() // math.max(1, math.min(jobs, #todo))))
   if opt.no_images then argv[#argv + 1] = "--no-images" end
   return argv
 end

@@ -5,7 +5,7 @@
 --   parallel.spawn(fn) -> handle | nil, message;  parallel.join(handle) -> true, result | false, message
 --
 -- calls fn(item, i) for every item and returns its results in item order. With workers > 1
--- the items are dealt round-robin to workers - 1 forked processes and this one; every result
+-- workers - 1 forked processes and this one take the items one at a time; every result
 -- (also this process's) goes through an exact encoding (floats as hex, %q), so the results do
 -- not depend on the number of workers or on which process ran what. fn must return plain data:
 -- numbers, strings, booleans, graspsim.json_null and tables of them (no functions, userdata,
@@ -111,40 +111,69 @@ function M.map(items, fn, workers)
   if math.type(workers) ~= "integer" or workers < 1 then
     error(("parallel.map: workers must be an integer >= 1, got %s"):format(tostring(workers)), 2)
   end
-  local n = math.max(1, math.min(workers, #items))
-  -- share w: the items w, w + n, w + 2n, ... -> {results = {[i] = r}} or {i, message} of the
-  -- first item that failed
-  local function share(w)
-    local results = {}
-    for i = w, #items, n do
+  local count = #items
+  local n = math.max(1, math.min(workers, count))
+  -- the items go out one at a time through a pipe of their indices (4 bytes each, written
+  -- before the workers start): a worker takes the next when it is done with one, so uneven
+  -- items spread evenly. every item is run, also after one failed, so that the error reported
+  -- (the first failing item in order) does not depend on timing
+  local rfd, wfd
+  if n > 1 and count * 4 < 65536 then rfd, wfd = graspsim.process.pipe() end
+  if not rfd then n = 1 end
+  local next_local = 0
+  local function take()
+    if not rfd then
+      next_local = next_local + 1
+      return next_local <= count and next_local or nil
+    end
+    local b = graspsim.process.read(rfd, 4)
+    return b and #b == 4 and string.unpack("<I4", b) or nil
+  end
+  local function work()
+    local results, failed, message = {}, nil, nil
+    for i in take do
       local ok, r = pcall(fn, items[i], i)
       if ok then ok, r = pcall(M.encode, r) end
-      if not ok then return { failed = i, message = tostring(r) } end
-      results[i] = r  -- encoded here, so that an error names its item
+      if ok then
+        results[i] = r  -- encoded here, so that an error names its item
+      elseif not failed or i < failed then
+        failed, message = i, tostring(r)
+      end
     end
-    return { results = results }
+    return { results = results, failed = failed, message = message }
   end
-  -- the workers take the shares 2..n, this process the first (and any share whose worker
-  -- could not be made); this process's results take the same encoding as the workers'
+  if rfd then
+    local idx = {}
+    for i = 1, count do idx[i] = string.pack("<I4", i) end
+    assert(graspsim.process.write(wfd, table.concat(idx)))
+    graspsim.process.close(wfd)
+  end
+  -- workers - 1 forked processes and this one (which also takes what a worker that could not be
+  -- made would have); this process's results take the same encoding as the workers'
   local handles = {}
-  for w = 2, n do handles[w] = M.spawn(function() return share(w) end) end
-  local runs = { { 1, decode_run(run_encoded(function() return share(1) end)) } }
-  for w = 2, n do
-    if handles[w] then
-      runs[#runs + 1] = { w, M.join(handles[w]) }
-    else
-      runs[#runs + 1] = { w, decode_run(run_encoded(function() return share(w) end)) }
-    end
+  for w = 2, n do handles[#handles + 1] = M.spawn(work) end
+  local runs = { { decode_run(run_encoded(work)) } }
+  for _, h in ipairs(handles) do
+    local ok, v = M.join(h)
+    runs[#runs + 1] = { ok, v }
   end
-  local results, first = {}, nil
+  if rfd then graspsim.process.close(rfd) end
+  local results, first, dead = {}, nil, nil
   for _, run in ipairs(runs) do
-    local w, ok, v = run[1], run[2], run[3]
-    -- a worker that failed as a whole (it died, or its results do not encode) fails its first item
-    if ok and v.failed then w, ok, v = v.failed, false, v.message end
+    local ok, v = run[1], run[2]
     if ok then
       for i, r in pairs(v.results) do results[i] = M.decode(r) end
-    elseif not first or w < first[1] then
-      first = { w, v }
+      if v.failed and (not first or v.failed < first[1]) then first = { v.failed, v.message } end
+    else
+      dead = dead or v  -- the worker died (or its results do not encode): its items are missing
+    end
+  end
+  if dead then
+    for i = 1, count do
+      if results[i] == nil and not (first and first[1] == i) then
+        if not first or i < first[1] then first = { i, dead } end
+        break
+      end
     end
   end
   if first then error(("item %d: %s"):format(first[1], first[2]), 0) end

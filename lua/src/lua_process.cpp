@@ -9,7 +9,9 @@
 //       it) | 0, fd (child: the write end) | nil, message. Used by graspsim.parallel to run
 //       independent pieces of work (Ipopt solves, closings) in worker processes.
 //   graspsim.process.write(fd, s) -> true | nil, message (all of s)
-//   graspsim.process.read(fd) -> s | nil, message (everything until the writer closes; closes fd)
+//   graspsim.process.read(fd [, n]) -> s | nil, message (n: one read of up to n bytes, "" at the
+//       end; without n: everything until the writer closes, then closes fd)
+//   graspsim.process.pipe() -> read_fd, write_fd | nil, message;  graspsim.process.close(fd)
 //   graspsim.process.exit_now(code) (_exit: no atexit handlers, no destructors, no flushing;
 //       what a forked worker must do, as it shares the parent's files and GL context)
 #include <graspsim/lua/bindings.h>
@@ -160,10 +162,22 @@ int l_write(lua_State* L) {
   });
 }
 
-// graspsim.process.read(fd) -> s | nil, message; closes fd
+// graspsim.process.read(fd [, n]) -> s | nil, message
 int l_read(lua_State* L) {
   return fallible(L, [&] {
     const int fd = static_cast<int>(check_integer(L, 1));
+    if (!lua_isnoneornil(L, 2)) {
+      const lua_Integer n = check_integer(L, 2);
+      if (n < 1 || n > (1 << 20)) throw ArgError(2, "read size must be 1..1048576, got " + std::to_string(n));
+      std::string buf(static_cast<size_t>(n), '\0');
+      ssize_t k;
+      do {
+        k = ::read(fd, buf.data(), buf.size());
+      } while (k < 0 && errno == EINTR);
+      if (k < 0) throw gs::InputError(std::string("read: ") + std::strerror(errno));
+      lua_pushlstring(L, buf.data(), static_cast<size_t>(k));
+      return 1;
+    }
     std::string out;
     char buf[1 << 16];
     for (;;) {
@@ -183,6 +197,22 @@ int l_read(lua_State* L) {
   });
 }
 
+// graspsim.process.pipe() -> read_fd, write_fd | nil, message
+int l_pipe(lua_State* L) {
+  return fallible(L, [&] {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw gs::InputError(std::string("pipe: ") + std::strerror(errno));
+    lua_pushinteger(L, fds[0]);
+    lua_pushinteger(L, fds[1]);
+    return 2;
+  });
+}
+
+int l_close(lua_State* L) {
+  ::close(static_cast<int>(luaL_checkinteger(L, 1)));
+  return 0;
+}
+
 [[noreturn]] int l_exit_now(lua_State* L) {
   const int code = static_cast<int>(luaL_optinteger(L, 1, 0));
   ::_exit(code);
@@ -199,6 +229,7 @@ void open_process(lua_State* L) {
   static const luaL_Reg funcs[] = {
       {"spawn", l_spawn}, {"wait", l_wait}, {"cpu_count", l_cpu_count}, {"pid", l_pid},
       {"fork", l_fork},   {"write", l_write}, {"read", l_read},           {"exit_now", l_exit_now},
+      {"pipe", l_pipe},   {"close", l_close},
       {nullptr, nullptr}};
   register_module(L, "process", funcs);
 }

@@ -18,6 +18,9 @@ for i = 1, 11 do
                nested = { { i, i + 0.5 }, { name = "n" .. i } } }
 end
 local function fn(it, i)
+  -- a few ms of work, so that the workers share the items
+  local t = graspsim.clock()
+  while graspsim.clock() - t < 0.004 do end
   return { x = it.x * 3, tiny = it.tiny, big = it.big, int = it.int, neg0 = it.neg0, inf = it.inf,
            nan = it.nan, s = it.s, flag = it.flag, null = it.null, nested = it.nested, i = i,
            pid = graspsim.process.pid() }
@@ -52,8 +55,9 @@ for _, workers in ipairs { 1, 2, 3, 16 } do
   end
   local n = 0
   for _ in pairs(pids) do n = n + 1 end
-  -- the work really ran in that many processes (16 workers: one per item)
-  assert(n == math.min(workers, #items), "workers " .. workers .. ": ran in " .. n .. " processes")
+  -- the work really ran in several processes (the items go to whichever is free)
+  if workers == 1 then assert(n == 1, "1 worker: ran in " .. n .. " processes")
+  else assert(n >= 2 and n <= math.min(workers, #items), "workers " .. workers .. ": ran in " .. n .. " processes") end
 end
 -- no item: no result, no process
 assert(#par.map({}, fn, 4) == 0)
@@ -75,12 +79,17 @@ assert(not ok and err:find("item 2: .*boom"), tostring(err)))");
 }
 
 TEST(LuaProcess, ParallelMapReportsAWorkerThatDies) {
-  lua_test_error(std::string(kValues) + R"(
-par.map(items, function(it, i) if i == 2 then graspsim.process.exit_now(7) end return i end, 2))",
-                 "item 2: worker process");
-  lua_test_error(std::string(kValues) + R"(
-par.map(items, function(it, i) if i == 2 then graspsim.process.exit_now(7) end return i end, 2))",
-                 "exited with 7");
+  // every item a worker (not this process, which is slow) takes kills it
+  const std::string dies = std::string(kValues) + R"(
+local me = graspsim.process.pid()
+par.map(items, function(it, i)
+  if graspsim.process.pid() ~= me then graspsim.process.exit_now(7) end
+  local t = graspsim.clock()
+  while graspsim.clock() - t < 0.02 do end
+  return i
+end, 2))";
+  lua_test_error(dies, "worker process");
+  lua_test_error(dies, "exited with 7");
 }
 
 TEST(LuaProcess, ParallelMapRefusesResultsThatAreNotPlainData) {
