@@ -2,6 +2,7 @@
 #include <graspsim/engine/body_scene.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mass_properties.h>
+#include <graspsim/planner/mesh_cache.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_properties.h>
 
@@ -125,6 +126,40 @@ struct WorldPairFilter : btOverlapFilterCallback {
   }
 };
 
+// a static object's exact triangle mesh for bullet: its data and bounding-volume tree (~30 ms
+// for a 16k-triangle scan), shared by every world that holds the same mesh (mesh_cached):
+// bullet only reads it
+struct WorldStaticMesh {
+  std::vector<btScalar> vertex_data;
+  std::vector<int> index_data;
+  std::unique_ptr<btTriangleIndexVertexArray> mesh_interface;
+  std::unique_ptr<btBvhTriangleMeshShape> shape;
+};
+
+std::shared_ptr<WorldStaticMesh> world_static_mesh(const TriangleMesh& mesh) {
+  return mesh_cached<WorldStaticMesh>(mesh, [](const TriangleMesh& m) {
+    auto s = std::make_shared<WorldStaticMesh>();
+    s->vertex_data.reserve(m.vertices.size() * 3);
+    for (const auto& v : m.vertices) {
+      s->vertex_data.push_back(v.x());
+      s->vertex_data.push_back(v.y());
+      s->vertex_data.push_back(v.z());
+    }
+    s->index_data.reserve(m.triangles.size() * 3);
+    for (const auto& t : m.triangles) {
+      s->index_data.push_back(t[0]);
+      s->index_data.push_back(t[1]);
+      s->index_data.push_back(t[2]);
+    }
+    s->mesh_interface = std::make_unique<btTriangleIndexVertexArray>(
+        static_cast<int>(m.triangles.size()), s->index_data.data(), 3 * static_cast<int>(sizeof(int)),
+        static_cast<int>(m.vertices.size()), s->vertex_data.data(), 3 * static_cast<int>(sizeof(btScalar)));
+    s->shape = std::make_unique<btBvhTriangleMeshShape>(s->mesh_interface.get(), true);
+    s->shape->setMargin(0.0005);
+    return s;
+  });
+}
+
 struct World::Impl {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
@@ -168,10 +203,8 @@ struct World::ObjectBody {
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
   double mass = 0.0;
   std::vector<std::unique_ptr<btCollisionShape>> pieces;  // children of a compound collider
-  std::vector<btScalar> vertex_data;
-  std::vector<int> index_data;
-  std::unique_ptr<btTriangleIndexVertexArray> mesh_interface;
-  std::unique_ptr<btCollisionShape> shape;
+  std::shared_ptr<WorldStaticMesh> static_mesh;  // static: the exact triangle mesh (shared)
+  std::unique_ptr<btCollisionShape> shape;        // dynamic: the hull or the compound
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
   std::shared_ptr<const MeshDistance> distance;  // on first use (shared_mesh_distance)
@@ -590,7 +623,9 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
   if (options.dynamic) {
     // mass and inertia: exact for a closed mesh (divergence theorem), else the explicit mass
     // with the collider's bounding-box inertia about the area centroid
-    const MeshProperties props = mesh_properties(mesh);
+    // the same object in every world of a hold test: computed once
+    const std::shared_ptr<const MeshProperties> props_shared = shared_mesh_properties(mesh);
+    const MeshProperties& props = *props_shared;
     if (options.mass == 0.0 && !props.closed)
       throw InputError("object mesh '" + mesh.name + "' is open (" + std::to_string(props.boundary_edges) +
                        " boundary edges): its volume, mass and inertia are undefined; give an explicit "
@@ -640,25 +675,11 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
     o->mass = kg;
   } else {
     // exact triangle mesh, static only
-    o->vertex_data.reserve(mesh.vertices.size() * 3);
-    for (const auto& v : mesh.vertices) {
-      o->vertex_data.push_back(v.x());
-      o->vertex_data.push_back(v.y());
-      o->vertex_data.push_back(v.z());
-    }
-    for (const auto& t : mesh.triangles) {
-      o->index_data.push_back(t[0]);
-      o->index_data.push_back(t[1]);
-      o->index_data.push_back(t[2]);
-    }
-    o->mesh_interface = std::make_unique<btTriangleIndexVertexArray>(
-        static_cast<int>(mesh.triangles.size()), o->index_data.data(), 3 * static_cast<int>(sizeof(int)),
-        static_cast<int>(mesh.vertices.size()), o->vertex_data.data(), 3 * static_cast<int>(sizeof(btScalar)));
-    o->shape = std::make_unique<btBvhTriangleMeshShape>(o->mesh_interface.get(), true);
-    o->shape->setMargin(0.0005);
+    o->static_mesh = world_static_mesh(mesh);
   }
   o->motion = std::make_unique<btDefaultMotionState>(bt(Eigen::Isometry3d(options.X_WO * o->X_OB)));
-  btRigidBody::btRigidBodyConstructionInfo info(kg, o->motion.get(), o->shape.get(), inertia);
+  btCollisionShape* shape = o->static_mesh ? static_cast<btCollisionShape*>(o->static_mesh->shape.get()) : o->shape.get();
+  btRigidBody::btRigidBodyConstructionInfo info(kg, o->motion.get(), shape, inertia);
   info.m_friction = options.friction;
   o->body = std::make_unique<btRigidBody>(info);
   if (options.dynamic) o->body->setActivationState(DISABLE_DEACTIVATION);

@@ -700,6 +700,9 @@ function M.plan(ctx, object, opts)
     each("refine", function(cand) M.refine(ctx, object, cand) end)
   end
   say(("closing %d candidates, quality"):format(n_cand))
+  -- the display world now, here: its object's collision tree is the one every closing world
+  -- and the picture worker use (shared by mesh content), built once before the workers fork
+  if o.pictures then M.render_world(ctx, object) end
   each("close", function(cand) M.close(ctx, object, cand) end)
   local t_quality = clock()
   for _, cand in ipairs(plan.candidates) do

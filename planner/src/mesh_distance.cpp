@@ -24,6 +24,7 @@
 // surface, so the segment between them does not cross it; each face-connected region of
 // non-band nodes has one side, found by one inside() test.
 #include <graspsim/planner/mesh_distance.h>
+#include <graspsim/planner/mesh_cache.h>
 
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_properties.h>
@@ -813,56 +814,9 @@ MeshDistance::MeshDistance(const TriangleMesh& mesh) : impl_(std::make_unique<Im
   m.build(0, 0, static_cast<int>(nt), centroids);
 }
 
-// ---------------------------------------------------------------------------------------------
-// the shared cache: entries by content hash, compared in full on a hit, most recent first
-
-namespace {
-
-struct DistanceCacheEntry {
-  std::size_t hash = 0;
-  std::shared_ptr<const MeshDistance> distance;
-};
-
-std::size_t distance_mesh_hash(const TriangleMesh& mesh) {
-  const std::string_view v(reinterpret_cast<const char*>(mesh.vertices.data()),
-                           mesh.vertices.size() * sizeof(Vector3d));
-  const std::string_view t(reinterpret_cast<const char*>(mesh.triangles.data()),
-                           mesh.triangles.size() * sizeof(Eigen::Vector3i));
-  const std::size_t hv = std::hash<std::string_view>{}(v), ht = std::hash<std::string_view>{}(t);
-  return hv ^ (ht + 0x9e3779b97f4a7c15ull + (hv << 6) + (hv >> 2));
-}
-
-}  // namespace
-
 std::shared_ptr<const MeshDistance> shared_mesh_distance(const TriangleMesh& mesh) {
-  static std::mutex mutex;
-  static std::vector<DistanceCacheEntry> entries;
-  constexpr std::size_t kEntries = 4;
-  const std::size_t hash = distance_mesh_hash(mesh);
-  auto same = [&](const MeshDistance& d) {
-    const MeshDistance::Impl& m = *d.impl_;
-    return m.vertices.size() == mesh.vertices.size() && m.triangles.size() == mesh.triangles.size() &&
-           std::equal(m.vertices.begin(), m.vertices.end(), mesh.vertices.begin()) &&
-           std::equal(m.triangles.begin(), m.triangles.end(), mesh.triangles.begin());
-  };
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-      if (entries[i].hash == hash && same(*entries[i].distance)) {
-        std::rotate(entries.begin(), entries.begin() + static_cast<std::ptrdiff_t>(i),
-                    entries.begin() + static_cast<std::ptrdiff_t>(i) + 1);
-        return entries.front().distance;
-      }
-    }
-  }
-  // built outside the lock (two threads may both build one; the second is dropped)
-  auto built = std::make_shared<const MeshDistance>(mesh);
-  std::lock_guard<std::mutex> lock(mutex);
-  for (const DistanceCacheEntry& e : entries)
-    if (e.hash == hash && same(*e.distance)) return e.distance;
-  entries.insert(entries.begin(), DistanceCacheEntry{hash, built});
-  if (entries.size() > kEntries) entries.resize(kEntries);
-  return built;
+  return mesh_cached<const MeshDistance>(
+      mesh, [](const TriangleMesh& m) { return std::make_shared<const MeshDistance>(m); });
 }
 
 MeshDistance::~MeshDistance() = default;

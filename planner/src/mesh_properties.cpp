@@ -1,6 +1,7 @@
 // Mesh properties: edge topology by vertex index, area, volume and centroids.
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_properties.h>
+#include <graspsim/planner/mesh_cache.h>
 
 #include <Eigen/Geometry>
 
@@ -125,6 +126,11 @@ MeshProperties mesh_properties(const TriangleMesh& mesh) {
   p.volume_centroid =
       p.volume_centroid_valid ? Eigen::Vector3d(o + volume_moment / volume) : p.area_centroid;
   return p;
+}
+
+std::shared_ptr<const MeshProperties> shared_mesh_properties(const TriangleMesh& mesh) {
+  return mesh_cached<const MeshProperties>(
+      mesh, [](const TriangleMesh& m) { return std::make_shared<const MeshProperties>(mesh_properties(m)); });
 }
 
 }  // namespace gs

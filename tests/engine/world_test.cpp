@@ -190,3 +190,31 @@ TEST(World, RenderShowsTheHand) {
 
 }  // namespace
 }  // namespace gs
+
+namespace gs {
+namespace {
+
+// a static object's triangle tree is built once per mesh content and shared by the worlds
+// that hold it (the closing worlds of a plan, its display world); another mesh gets its own
+TEST(World, StaticObjectsShareTheTriangleTreeOfTheSameMesh) {
+  const TriangleMesh box = make_box(Eigen::Vector3d(0.05, 0.04, 0.03));
+  TriangleMesh renamed = box;
+  renamed.name = "another name";
+  TriangleMesh other = box;
+  other.vertices[0].x() += 1e-6;
+  World a, b;
+  const int ia = a.add_object(box), ib = b.add_object(renamed), ic = b.add_object(other);
+  EXPECT_EQ(a.bullet_object(ia)->getCollisionShape(), b.bullet_object(ib)->getCollisionShape());
+  EXPECT_NE(a.bullet_object(ia)->getCollisionShape(), b.bullet_object(ic)->getCollisionShape());
+  // and it outlives the world that made it
+  const btCollisionShape* shared = a.bullet_object(ia)->getCollisionShape();
+  {
+    World c;
+    EXPECT_EQ(c.bullet_object(c.add_object(box))->getCollisionShape(), shared);
+  }
+  World d;
+  EXPECT_EQ(d.bullet_object(d.add_object(box))->getCollisionShape(), shared);
+}
+
+}  // namespace
+}  // namespace gs

@@ -89,7 +89,6 @@ class MeshDistance {
   double grid_spacing() const;
 
  private:
-  friend std::shared_ptr<const MeshDistance> shared_mesh_distance(const TriangleMesh& mesh);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

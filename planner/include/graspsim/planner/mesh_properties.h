@@ -1,6 +1,8 @@
 // Geometric properties of a triangle mesh: closedness, volume, centroids, extent.
 #pragma once
 
+#include <memory>
+
 #include <graspsim/planner/mesh.h>
 
 #include <Eigen/Core>
@@ -35,5 +37,9 @@ struct MeshProperties {
 // [0, vertices.size()) (GS_CHECK). The volume is summed relative to the bbox centre, so the
 // result does not lose precision when the mesh sits far from the origin.
 MeshProperties mesh_properties(const TriangleMesh& mesh);
+
+// the same from the process-wide cache by mesh content (mesh_cache.h): for the many worlds of
+// one hold test, which each add the same object
+std::shared_ptr<const MeshProperties> shared_mesh_properties(const TriangleMesh& mesh);
 
 }  // namespace gs
