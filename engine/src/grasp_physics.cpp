@@ -111,7 +111,7 @@ std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMes
   if (!(options.thickness_fraction > 0.0) || !(options.max_thickness > 0.0) ||
       !(options.convex_ratio > 0.0 && options.convex_ratio <= 1.0))
     throw InputError("convex pieces: thickness_fraction and max_thickness must be > 0, convex_ratio in (0, 1]");
-  const MeshProperties props = mesh_properties(mesh);
+  const MeshProperties props = *shared_mesh_properties(mesh);
   const PhysHull whole = phys_hull(mesh.vertices);
   // nearly convex: one piece
   if (props.closed && whole.volume > 0.0 && props.signed_volume >= options.convex_ratio * whole.volume)
@@ -434,7 +434,7 @@ Eigen::Isometry3d place_hand(const HandModel& model, const Eigen::VectorXd& q, c
   Eigen::Vector3d palm_H = Eigen::Vector3d::Zero();
   for (const HandSample& s : model.samples)
     if (s.name == "palm_4") palm_H = point_position(st, s.link, s.p_L);
-  const MeshProperties mp = mesh_properties(object);
+  const MeshProperties mp = *shared_mesh_properties(object);
   const Eigen::Vector3d c_W = X_WO * (mp.volume_centroid_valid ? mp.volume_centroid : mp.area_centroid);
   const Eigen::Isometry3d X_OW = X_WO.inverse();
   auto pose_at = [&](double t) {
@@ -938,7 +938,7 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
                      std::to_string(n));
   HoldResult res;
   res.q_closed = q_closed;
-  const MeshProperties mp = mesh_properties(object);
+  const MeshProperties mp = *shared_mesh_properties(object);
   if (!mp.closed && options.mass <= 0.0)
     throw InputError("object mesh '" + object.name + "' is open (" + std::to_string(mp.boundary_edges) +
                      " boundary edges): its volume, mass and inertia are undefined; the hold test needs an "
