@@ -295,6 +295,8 @@ Color clamped(const Color& c) {
 struct DrawItem {
   TriangleSoup soup;
   Color color;
+  bool closed = false;  // a closed surface wound counter-clockwise seen from outside (our capsules,
+                        // spheres, boxes): its back faces are hidden behind its front faces
   double depth = 0.0;  // view depth of the centroid (for back-to-front sorting)
 };
 
@@ -424,6 +426,7 @@ Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions
     DrawItem item;
     item.color = c.color;
     render_internal::append_capsule(&item.soup, c.p0_W, c.p1_W, c.radius, options.round_segments);
+    item.closed = true;
     add_item(std::move(item));
   }
   for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
@@ -434,6 +437,7 @@ Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions
     DrawItem item;
     item.color = c.color;
     render_internal::append_capsule(&item.soup, c.p_W, c.p_W, c.radius, options.round_segments);
+    item.closed = true;
     add_item(std::move(item));
   }
   for (std::size_t i = 0; i < scene.boxes.size(); ++i) {
@@ -447,6 +451,7 @@ Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions
     DrawItem item;
     item.color = b.color;
     render_internal::append_box(&item.soup, b.X_WB, b.half_extents);
+    item.closed = true;
     add_item(std::move(item));
   }
   const double crease_rad = options.smooth_crease_angle_deg * std::numbers::pi / 180.0;
@@ -551,12 +556,20 @@ Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
 
-  // opaque primitives
+  // opaque primitives; the back faces of closed ones are not drawn (they are behind the front
+  // faces: about a third less to rasterise and shade). meshes stay two-sided (a scan's winding
+  // is not known to be consistent). a closed primitive cut open by the near plane shows no
+  // inside: the hand close-up's near plane cuts a torso in front of the hand away entirely
   set_lit(gl, use_program, true);
+  glFrontFace(GL_CCW);
+  glCullFace(GL_BACK);
   for (const DrawItem& item : opaque) {
+    if (item.closed) glEnable(GL_CULL_FACE);
+    else glDisable(GL_CULL_FACE);
     glColor4f(item.color.r, item.color.g, item.color.b, 1.0f);
     draw_soup(item.soup);
   }
+  glDisable(GL_CULL_FACE);
 
   // lines: unlit, width scaled with the supersampling, blended if translucent
   set_lit(gl, use_program, false);

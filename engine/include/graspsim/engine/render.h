@@ -34,7 +34,8 @@ struct RenderOptions {
 /// (a key light from the upper left, a weaker fill light from the right), Blinn-Phong with a
 /// weak specular highlight; depth-tested; capsules and spheres are tessellated smooth; boxes
 /// and meshes are flat-shaded (meshes smooth if ScenePrimitiveMesh::smooth_shading); lines are
-/// unlit, width in output pixels. Primitives with colour alpha < 1 are blended after all
+/// unlit, width in output pixels. The back faces of opaque capsules, spheres and boxes (closed,
+/// wound counter-clockwise from outside) are culled; meshes are drawn two-sided. Primitives with colour alpha < 1 are blended after all
 /// opaque ones and after lines, back to front by the view depth of their centres, each with
 /// its back faces first, without writing depth. The near and far clip planes are fitted to the
 /// scene. The output alpha channel is the background alpha composited with the primitives.
