@@ -160,8 +160,18 @@ std::shared_ptr<WorldStaticMesh> world_static_mesh(const TriangleMesh& mesh) {
   });
 }
 
+// bullet's default pools hold 4096 manifolds and 4096 collision algorithms, allocated and
+// cleared with every world (~5 ms: a hold test makes 7-20 worlds); a grasp uses a few hundred
+// (217 manifolds on the 179-piece mug), and a pool that runs out falls back to the heap
+btDefaultCollisionConstructionInfo world_collision_info() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 1024;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 1024;
+  return info;
+}
+
 struct World::Impl {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{world_collision_info()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
