@@ -642,8 +642,9 @@ class PhysSolver : public btMultiBodyConstraintSolver {
 // btMultiBodyJointMotor with kp = kd = erp = 1 and target velocity 0 (the velocity that reaches
 // the target in one step, impulse-limited), computed in the same order, but with the multibody
 // on one side of the row only. bullet's motor puts the joint's own multibody on both sides
-// (its second jacobian is zero), so every solver iteration walks the hand's 31 degrees of
-// freedom twice per motor row for nothing; here the other side is the fixed solver body. the
+// (its second jacobian is zero), so every solver iteration walks the multibody's degrees of
+// freedom (31 for one hand multibody, 11 for a finger chain) twice per motor row for nothing;
+// here the other side is the fixed solver body. the
 // numbers are the same (docs/physics.md "Speed": bench outcomes identical), the step cheaper
 class PhysMotor : public btMultiBodyConstraint {
  public:
