@@ -11,6 +11,7 @@
 #include <utility>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
@@ -214,6 +215,44 @@ TEST(World, StaticObjectsShareTheTriangleTreeOfTheSameMesh) {
   }
   World d;
   EXPECT_EQ(d.bullet_object(d.add_object(box))->getCollisionShape(), shared);
+}
+
+}  // namespace
+}  // namespace gs
+
+namespace gs {
+namespace {
+
+// the links of one hand that touch each other in a posture, as (lower, higher) link pairs
+std::set<std::pair<int, int>> world_test_self_contacts(const HandModel& model, bool chains, bool self_collision) {
+  World world;
+  HandBodyOptions o;
+  o.chains = chains;
+  o.self_collision = self_collision;
+  const int hand = world.add_hand(model, Eigen::Isometry3d::Identity(), o);
+  world.set_hand_posture(hand, model.posture("fist"));
+  btMultiBodyDynamicsWorld* bw = world.bullet_world();
+  bw->performDiscreteCollisionDetection();
+  std::set<std::pair<int, int>> pairs;
+  for (int i = 0; i < bw->getDispatcher()->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = bw->getDispatcher()->getManifoldByIndexInternal(i);
+    const int a = world.hand_collider_link(hand, m->getBody0()), b = world.hand_collider_link(hand, m->getBody1());
+    if (a < -1 || b < -1 || m->getNumContacts() == 0) continue;
+    pairs.insert({std::min(a, b), std::max(a, b)});
+  }
+  return pairs;
+}
+
+// the finger chains collide with each other exactly as the links of one multibody do: not at
+// all without self collision; with it, every pair but a link and its parent
+TEST(World, FingerChainsCollideWithEachOtherLikeOneMultibody) {
+  const HandModel model = load_hand_model();
+  EXPECT_TRUE(world_test_self_contacts(model, true, false).empty());
+  EXPECT_TRUE(world_test_self_contacts(model, false, false).empty());
+  const auto chains = world_test_self_contacts(model, true, true);
+  EXPECT_FALSE(chains.empty());  // the palm prisms and the knuckle capsules overlap by design
+  EXPECT_EQ(chains, world_test_self_contacts(model, false, true));
+  for (const auto& [a, b] : chains) EXPECT_NE(model.tree.joints[b].parent, a) << a << " " << b;
 }
 
 }  // namespace
