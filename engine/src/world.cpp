@@ -183,7 +183,7 @@ struct World::Impl {
 struct World::Articulation {
   std::vector<std::unique_ptr<btMultiBody>> mbs;  // mbs[0] has the base collider
   std::vector<btMultiBody*> mb_ptrs;
-  std::vector<int> link_mb, link_local;  // per link: its multibody and its index there
+  std::vector<std::pair<btMultiBody*, int>> links;  // per link: its multibody and its index there
   std::vector<int> parent;               // per link: its parent link (-1 = base)
   bool self_collision = false;
   int tag = 0;
@@ -274,7 +274,7 @@ const std::vector<btMultiBody*>& World::bullet_hand_bodies(int id) const { retur
 std::pair<btMultiBody*, int> World::bullet_hand_joint(int id, int joint) const {
   const HandBody& h = hand(id);
   if (joint < 0 || joint >= h.model.num_joints()) throw InputError("hand joint " + std::to_string(joint) + " does not exist");
-  return {h.mb_ptrs[static_cast<std::size_t>(h.link_mb[joint])], h.link_local[joint]};
+  return h.links[static_cast<std::size_t>(joint)];
 }
 
 int World::hand_collider_link(int id, const btCollisionObject* c) const {
@@ -292,27 +292,18 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
                                double density, double friction, bool self_collision, bool chains,
                                Articulation* a) {
   const int n = tree.num_joints();
-  // the chains: a link whose parent is the base starts one (all in one when not chains)
-  a->link_mb.assign(n, 0);
-  a->link_local.assign(n, 0);
+  // the chains: every link whose parent is the base but the first starts one (all in one when
+  // not chains); chain[i] and local[i]: link i's chain and its index there
+  std::vector<int> chain(n, 0), local(n, 0), chain_size(1, 0);
   a->parent.resize(n);
-  std::vector<int> chain_size(1, 0);
   for (int i = 0; i < n; ++i) {
     const int p = tree.joints[i].parent;
     if (p >= i) throw InputError("kinematic tree: joint " + std::to_string(i) + " has parent " + std::to_string(p) +
                                  " (parents must come first)");
     a->parent[i] = p;
-    int c = 0;
-    if (chains) {
-      if (p < 0) {
-        c = chain_size[0] == 0 && i == 0 ? 0 : static_cast<int>(chain_size.size());
-        if (c == static_cast<int>(chain_size.size())) chain_size.push_back(0);
-      } else {
-        c = a->link_mb[p];
-      }
-    }
-    a->link_mb[i] = c;
-    a->link_local[i] = chain_size[c]++;
+    if (chains && p < 0 && i > 0) chain_size.push_back(0);
+    chain[i] = !chains ? 0 : p < 0 ? static_cast<int>(chain_size.size()) - 1 : chain[p];
+    local[i] = chain_size[chain[i]]++;
   }
   a->self_collision = self_collision;
   articulations_.push_back(a);
@@ -372,6 +363,7 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     a->mbs.back()->setBaseWorldTransform(bt(X_WB));
     a->mb_ptrs.push_back(a->mbs.back().get());
   }
+  for (int i = 0; i < n; ++i) a->links.emplace_back(a->mb_ptrs[chain[i]], local[i]);
   for (int i = 0; i < n; ++i) {
     const KinematicJoint& j = tree.joints[i];
     const int p = j.parent;
@@ -383,7 +375,7 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     double kg;
     btVector3 inertia;
     link_mass(i, &kg, &inertia);
-    a->mb_ptrs[a->link_mb[i]]->setupRevolute(a->link_local[i], kg, inertia, p < 0 ? -1 : a->link_local[p],
+    a->links[i].first->setupRevolute(local[i], kg, inertia, p < 0 ? -1 : local[p],
                                              bt_quat(R_PB.transpose()), btVector3(0, 0, j.sign),
                                              bt(Eigen::Vector3d(K.translation() - parent_com)), bt(a->com_B[i]),
                                              /*disableParentCollision=*/true);
@@ -428,9 +420,8 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     }
     if (compound->getNumChildShapes() == 0) continue;
     compound->breaking = world_breaking_threshold(*compound);
-    btMultiBody* mb = a->mb_ptrs[link < 0 ? 0 : a->link_mb[link]];
-    const int local = link < 0 ? -1 : a->link_local[link];
-    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, local);
+    const auto [mb, index] = link < 0 ? std::pair(a->mb_ptrs[0], -1) : a->links[link];
+    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, index);
     col->setCollisionShape(compound.get());
     col->setFriction(friction);
     col->setUserIndex(link);
@@ -438,8 +429,8 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     a->shapes.push_back(std::move(compound));
     dynamics_->addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
                                   btBroadphaseProxy::AllFilter);
-    if (local < 0) mb->setBaseCollider(col.get());
-    else mb->getLink(local).m_collider = col.get();
+    if (index < 0) mb->setBaseCollider(col.get());
+    else mb->getLink(index).m_collider = col.get();
     a->colliders.push_back(std::move(col));
   }
 
@@ -461,7 +452,7 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
 
   // joint limits
   for (int i = 0; i < n; ++i) {
-    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(a->mb_ptrs[a->link_mb[i]], a->link_local[i],
+    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(a->links[i].first, a->links[i].second,
                                                                tree.joints[i].lower, tree.joints[i].upper);
     dynamics_->addMultiBodyConstraint(c.get());
     a->limits.push_back(std::move(c));
@@ -515,11 +506,10 @@ void world_sync_colliders(btMultiBody* mb) {
 
 // sets the joints of the multibodies built from tree to q (rad) at rest, after checking the
 // size and the limits; what ("hand", "upper-body") and label(i) name the joint in messages.
-// joint i is link link_local[i] of mbs[link_mb[i]]
+// joint i is link links[i].second of links[i].first, one of mbs
 template <class Label>
-void world_set_joints(const std::vector<btMultiBody*>& mbs, const std::vector<int>& link_mb,
-                      const std::vector<int>& link_local, const KinematicTree& tree, const Eigen::VectorXd& q,
-                      const char* what, Label label) {
+void world_set_joints(const std::vector<btMultiBody*>& mbs, const std::vector<std::pair<btMultiBody*, int>>& links,
+                      const KinematicTree& tree, const Eigen::VectorXd& q, const char* what, Label label) {
   const int n = tree.num_joints();
   if (q.size() != n)
     throw InputError(std::string(what) + " posture has " + std::to_string(q.size()) + " angles, the " + what +
@@ -535,31 +525,30 @@ void world_set_joints(const std::vector<btMultiBody*>& mbs, const std::vector<in
     }
   }
   for (int i = 0; i < n; ++i) {
-    btMultiBody* mb = mbs[static_cast<std::size_t>(link_mb[i])];
-    mb->setJointPos(link_local[i], q[i]);
-    mb->setJointVel(link_local[i], 0.0);
+    const auto [mb, index] = links[static_cast<std::size_t>(i)];
+    mb->setJointPos(index, q[i]);
+    mb->setJointVel(index, 0.0);
   }
   for (btMultiBody* mb : mbs) world_sync_colliders(mb);
 }
 
-Eigen::VectorXd world_joints(const std::vector<btMultiBody*>& mbs, const std::vector<int>& link_mb,
-                             const std::vector<int>& link_local) {
-  Eigen::VectorXd q(static_cast<Eigen::Index>(link_mb.size()));
-  for (std::size_t i = 0; i < link_mb.size(); ++i)
-    q[static_cast<Eigen::Index>(i)] = mbs[static_cast<std::size_t>(link_mb[i])]->getJointPos(link_local[i]);
+Eigen::VectorXd world_joints(const std::vector<std::pair<btMultiBody*, int>>& links) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(links.size()));
+  for (std::size_t i = 0; i < links.size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = links[i].first->getJointPos(links[i].second);
   return q;
 }
 }  // namespace
 
 void World::set_hand_posture(int id, const Eigen::VectorXd& q) {
   HandBody& h = hand(id);
-  world_set_joints(h.mb_ptrs, h.link_mb, h.link_local, h.model.tree, q, "hand",
+  world_set_joints(h.mb_ptrs, h.links, h.model.tree, q, "hand",
                    [&](int i) { return h.model.tree.joints[i].name + " (" + h.model.labels[i] + ")"; });
 }
 
 Eigen::VectorXd World::hand_posture(int id) const {
   const HandBody& h = hand(id);
-  return world_joints(h.mb_ptrs, h.link_mb, h.link_local);
+  return world_joints(h.links);
 }
 
 void World::set_hand_pose(int id, const Eigen::Isometry3d& X_WH) {
@@ -585,8 +574,8 @@ Eigen::Isometry3d World::hand_link_pose(int id, int link) const {
 // the DH link frame of a link: its COM frame from bullet, shifted back to the pivot, times the
 // DH constant part
 Eigen::Isometry3d World::link_frame(const Articulation& a, int link) {
-  Eigen::Isometry3d X_WBcom =
-      eig(a.mb_ptrs[static_cast<std::size_t>(a.link_mb[link])]->getLink(a.link_local[link]).m_cachedWorldTransform);
+  const auto [mb, index] = a.links[static_cast<std::size_t>(link)];
+  Eigen::Isometry3d X_WBcom = eig(mb->getLink(index).m_cachedWorldTransform);
   Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
   shift.translation() = -a.com_B[link];
   return X_WBcom * shift * a.C[link];
@@ -602,12 +591,12 @@ btMultiBody* World::bullet_body(int id) { return body(id).mb_ptrs[0]; }
 
 void World::set_body_posture(int id, const Eigen::VectorXd& q) {
   UpperBody& b = body(id);
-  world_set_joints(b.mb_ptrs, b.link_mb, b.link_local, b.model.tree, q, "upper-body", [&](int i) { return b.model.tree.joints[i].name; });
+  world_set_joints(b.mb_ptrs, b.links, b.model.tree, q, "upper-body", [&](int i) { return b.model.tree.joints[i].name; });
 }
 
 Eigen::VectorXd World::body_posture(int id) const {
   const UpperBody& b = body(id);
-  return world_joints(b.mb_ptrs, b.link_mb, b.link_local);
+  return world_joints(b.links);
 }
 
 Eigen::Isometry3d World::body_pose(int id) const { return eig(body(id).mb_ptrs[0]->getBaseWorldTransform()); }
@@ -750,8 +739,8 @@ void World::set_hand_motors(int id, const Eigen::VectorXd& q_target, const Eigen
       continue;
     }
     if (!m) {
-      m = std::make_unique<btMultiBodyJointMotor>(h.mb_ptrs[static_cast<std::size_t>(h.link_mb[i])], h.link_local[i],
-                                                  0.0, max_torque_Nm[i] * options_.time_step);
+      const auto [mb, index] = h.links[static_cast<std::size_t>(i)];
+      m = std::make_unique<btMultiBodyJointMotor>(mb, index, 0.0, max_torque_Nm[i] * options_.time_step);
       dynamics_->addMultiBodyConstraint(m.get());
     }
     // kp = kd = 1: the motor asks for the velocity that reaches the target in one step, so it

@@ -932,8 +932,7 @@ function M.report(ctx, object, plan, opts)
       times[stage] = ms(s)
     end
   end
-  times.total = ms((plan.times.total or 0) + (plan.times.report_pictures or 0))
-  times.report_pictures = nil
+  times.total = ms((plan.times.total or 0) + (plan.report_seconds or 0))
   local info = object.info
   return {
     graspsim = graspsim.version, seed = ctx.seed, status = plan.status, message = plan.message or graspsim.json_null,
@@ -976,19 +975,14 @@ function M.write_report(ctx, object, plan, dir, opts)
     if pre then remove_tree(pre.dir) end
     return nil, message
   end
-  local used_pre = false
+  -- the pictures made during the plan (M.plan's pictures option) when there are all of them,
+  -- else rendered now
+  local have = pre ~= nil and o.images ~= false
+  for _, c in ipairs(have and plan.candidates or {}) do
+    local body, hand = M.picture_names(pre.dir, c.order or -1)
+    have = have and pre.seconds[c.order or -1] ~= nil and readable(body) and readable(hand)
+  end
   if o.images ~= false then
-    -- the pictures made during the plan (M.plan's pictures option) when there are all of them,
-    -- else rendered now
-    local have = pre ~= nil
-    for _, c in ipairs(plan.candidates) do
-      if have and c.order and pre.seconds[c.order] then
-        local body, hand = M.picture_names(pre.dir, c.order)
-        have = readable(body) and readable(hand)
-      else
-        have = false
-      end
-    end
     for _, c in ipairs(plan.candidates) do
       local name, hname = ("candidate_%d.png"):format(c.rank), ("candidate_%d_hand.png"):format(c.rank)
       local mok, merr
@@ -1002,7 +996,6 @@ function M.write_report(ctx, object, plan, dir, opts)
           { width = o.size, height = o.size, hand_path = graspsim.path_join(stage, hname) })
       end
       if not mok then return fail(merr) end
-      used_pre = have
       c.image, c.hand_image = name, hname
       images[#images + 1] = { name = name, label = ("%d: %s, %s"):format(c.rank, c.shape, c.status) }
       images[#images + 1] = { name = hname, label = ("%d: the hand"):format(c.rank) }
@@ -1016,8 +1009,8 @@ function M.write_report(ctx, object, plan, dir, opts)
     end
   end
   -- the end-to-end time counts only what was not done during the hold test
-  plan.times.report_pictures = clock() - t0
-  plan.times.render = plan.times.report_pictures + (used_pre and pre.wall or 0)
+  plan.report_seconds = clock() - t0
+  plan.times.render = plan.report_seconds + (have and pre.wall or 0)
   local report = M.report(ctx, object, plan, o)
   local files = {}
   for _, im in ipairs(images) do files[#files + 1] = im.name end

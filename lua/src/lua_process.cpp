@@ -113,11 +113,16 @@ int l_cpu_count(lua_State* L) {
   return 1;
 }
 
+// a pipe whose ends close on exec (the batch's plans must not inherit a worker's pipe)
+void process_pipe(int fds[2]) {
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw gs::InputError(std::string("pipe: ") + std::strerror(errno));
+}
+
 // graspsim.process.fork() -> pid, fd | 0, fd | nil, message
 int l_fork(lua_State* L) {
   return fallible(L, [&] {
     int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw gs::InputError(std::string("fork: pipe: ") + std::strerror(errno));
+    process_pipe(fds);
     // buffered output would be written twice (once by each process)
     std::fflush(nullptr);
     const pid_t parent = ::getpid();
@@ -201,7 +206,7 @@ int l_read(lua_State* L) {
 int l_pipe(lua_State* L) {
   return fallible(L, [&] {
     int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw gs::InputError(std::string("pipe: ") + std::strerror(errno));
+    process_pipe(fds);
     lua_pushinteger(L, fds[0]);
     lua_pushinteger(L, fds[1]);
     return 2;
