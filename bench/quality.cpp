@@ -64,8 +64,8 @@ struct Args {
 
 void speed_table(const Args& a) {
   std::printf("speed: contacts on a 30 mm sphere, normals to the centre, mu = 0.5, m = 8\n");
-  std::printf("%8s %7s %12s %7s %12s %12s %8s %10s\n", "contacts", "grasps", "exact_ms",
-              "qhull_n", "exact_ms(q)", "qhull_ms", "ratio", "max_rel");
+  std::printf("%8s %7s %12s %7s %12s %12s %8s %10s %8s %9s\n", "contacts", "grasps", "exact_ms",
+              "qhull_n", "exact_ms(q)", "qhull_ms", "ratio", "max_rel", "facets", "us/facet");
   std::mt19937_64 rng(a.seed);
   double ms20 = 0, ratio20 = 0, ms100 = 0;
   for (int nc : {10, 20, 50, 100}) {
@@ -74,12 +74,15 @@ void speed_table(const Args& a) {
     QualityOptions o;
     o.mu = 0.5;
     o.edges = 8;
-    std::vector<double> te, teq, tq;
+    std::vector<double> te, teq, tq, nf, tf;
     double max_rel = 0.0;
     for (int g = 0; g < n_exact; ++g) {
       const auto cs = sphere_grasp(nc, 0.03, rng, 0.0);
       const QualityResult r = gs::grasp_quality(cs, o);
       te.push_back(r.time_ms);
+      // the expanding polytope's facets: the solver's cost is proportional to them
+      nf.push_back(r.facets_created);
+      if (r.facets_created > 0) tf.push_back(1e3 * r.time_ms / r.facets_created);
       if (g < n_qhull) {
         teq.push_back(r.time_ms);
         const QualityResult q = gs::grasp_quality_qhull(cs, o);
@@ -90,8 +93,8 @@ void speed_table(const Args& a) {
       }
     }
     const double me = median(te), meq = median(teq), mq = median(tq);
-    std::printf("%8d %7d %12.4f %7d %12.4f %12.2f %8.1f %10.2e\n", nc, n_exact, me, n_qhull,
-                meq, mq, mq / meq, max_rel);
+    std::printf("%8d %7d %12.4f %7d %12.4f %12.2f %8.1f %10.2e %8.0f %9.3f\n", nc, n_exact, me,
+                n_qhull, meq, mq, mq / meq, max_rel, median(nf), median(tf));
     if (nc == 20) {
       ms20 = me;
       ratio20 = mq / meq;
