@@ -576,10 +576,6 @@ void phys_check_options(const HoldOptions& o) {
     throw InputError("hold option threads = " + std::to_string(o.threads) + " must be in 1..64");
 }
 
-}  // namespace
-
-namespace {
-
 // a joint position motor on one revolute joint of the hand: the row of bullet's
 // btMultiBodyJointMotor with kp = kd = erp = 1 and target velocity 0 (the velocity that reaches
 // the target in one step, impulse-limited), computed in the same order, but with the multibody
