@@ -33,11 +33,7 @@ local function run(jobs, rep)
   return wall, n, st.code
 end
 
-local function median(t)
-  table.sort(t)
-  local m = #t
-  return m % 2 == 1 and t[(m + 1) // 2] or (t[m // 2] + t[m // 2 + 1]) / 2
-end
+local median = require("graspsim.stats").median
 
 local rows = {}
 for _, jobs in ipairs(ncpu > 1 and { 1, ncpu } or { 1 }) do

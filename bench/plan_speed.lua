@@ -12,13 +12,7 @@ local out = opt.out or "out/bench/plan_speed"
 local meshes = graspsim.path_join(graspsim.data_dir, "..", "shared", "meshes")
 assert(graspsim.mkdir_p(out))
 
-local function median(t)
-  local s = {}
-  for i, v in ipairs(t) do s[i] = v end
-  table.sort(s)
-  local m = #s
-  return m % 2 == 1 and s[(m + 1) // 2] or (s[m // 2] + s[m // 2 + 1]) / 2
-end
+local median = require("graspsim.stats").median
 
 local stages = { "match", "align", "cluster", "upper_body", "refine", "close", "quality", "hold", "render" }
 local function run(mesh, extra)

@@ -305,7 +305,7 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
 
   for (int f = 0; f < kNumFingers; ++f) {
     const PhysChain& ch = chains[f];
-    if (!options.fingers[f] || ch.joints.empty()) continue;
+    if (ch.joints.empty()) continue;
     std::vector<bool> active(ch.joints.size(), true);
     std::vector<bool> touched(n, false);
     // a finger whose links penetrate at the start (the database shape on an object a little
@@ -349,6 +349,8 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
       if (pen > tol) os << ", still " << pen * 1000.0 << " mm in";
       out.warnings.push_back(os.str());
     }
+    // a finger that does not close keeps its (opened) posture
+    if (!options.fingers[f]) continue;
     // links that already touch at the start (exact signed gaps)
     forward_kinematics(model.tree, q, &st);
     for (int l : ch.links)
@@ -358,6 +360,10 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
       for (size_t k = 0; k < ch.joints.size(); ++k) {
         const int j = ch.joints[k];
         if (q[j] >= model.tree.joints[j].upper - 1e-12) active[k] = false;
+        // the DIP (third joint of a finger) follows its PIP (finger_chains.h)
+        if (f != static_cast<int>(Finger::kThumb) && k == 2 && ch.joints.size() == 3 &&
+            q[j] >= options.coupling.max_dip_over_pip * std::max(q[ch.joints[1]], 0.0))
+          active[k] = false;
         for (int l : ch.links)
           if (touched[l] && joint_moves_link(model.tree, j, l)) active[k] = false;
       }
@@ -377,10 +383,14 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
         ds = std::min(ds, std::max(g - 0.5 * tol, 0.0) / v);
       }
       if (!moving) break;
+      std::vector<double> before_step(ch.joints.size());
+      for (size_t k = 0; k < ch.joints.size(); ++k) before_step[k] = q[ch.joints[k]];
       for (size_t k = 0; k < ch.joints.size(); ++k) {
         if (!active[k]) continue;
         const int j = ch.joints[k];
         q[j] = std::min(model.tree.joints[j].upper, q[j] + ch.ratio[k] * ds);
+        if (f != static_cast<int>(Finger::kThumb) && k == 2 && ch.joints.size() == 3)
+          q[j] = std::min(q[j], std::max(before_step[k], options.coupling.max_dip_over_pip * q[ch.joints[1]]));
       }
       ++out.iterations;
       forward_kinematics(model.tree, q, &st);

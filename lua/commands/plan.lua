@@ -5,6 +5,7 @@
 --               [--hold full|gravity|none] [--hold-top N] [--side right|left] [--preset NAME]
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
 --               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
+--               [--near X,Y,Z --radius R]
 -- The automatic level of the thesis (Table 3.1): the best-matching hand shape from the
 -- database, its alignments grouped into K candidates (default 4), the upper body reaching each
 -- wrist pose (unreachable or awkward postures are rejected), fingertip refinement, closing the
@@ -13,21 +14,25 @@
 -- shoulder. Writes into DIR (default out/plan): report.json, report.html (open it in a browser),
 -- candidate_<rank>.png (upper body and hand) and candidates.png; all or nothing.
 -- Prints a summary table; progress goes to stderr (--quiet silences it).
--- Exit: 0 with at least one usable grasp, 1 when no grasp is usable (the report says why),
--- 2 for bad input (missing or malformed mesh, bad option).
+-- A candidate is ok only when it is a valid grasp: force closure, no hand collider deeper than
+-- 1 mm in the object, the parts of the hand its shape needs touching, all 6 gravity directions
+-- held where the hold test ran, finger postures a person makes; else it is invalid, with reasons.
+-- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only.
+-- Exit: 0 with at least one valid grasp, 1 when none is valid (the report says why), 2 for bad
+-- input (missing or malformed mesh, bad option).
 local args = require "graspsim.args"
 local pipeline = require "graspsim.pipeline"
 
 local usage = "graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K] " ..
   "[--count N] [--shapes N] [--kinds LIST] [--no-refine] [--hold full|gravity|none] [--hold-top N] " ..
   "[--side right|left] [--preset NAME] [--stature M] [--density KG_M3] [--mass KG] [--friction MU] " ..
-  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]"
+  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R]"
 local opt, rest = args.parse({...}, {
   out = "string", units = "string", scale = "number", seed = "integer", k = "integer",
   count = "integer", shapes = "integer", kinds = "string", no_refine = "flag", hold = "string",
   hold_top = "integer", side = "string", preset = "string", stature = "number", density = "number",
   mass = "number", friction = "number", size = "integer", no_images = "flag", quiet = "flag",
-  body = "string", db = "string", workers = "integer",
+  body = "string", db = "string", workers = "integer", near = "string", radius = "number",
 }, usage)
 if #rest > 1 then graspsim.usage_error("expected at most one mesh file, got " .. #rest .. "\nusage: " .. usage) end
 
@@ -48,6 +53,15 @@ check(opt.mass == nil or opt.mass > 0, ("--mass must be > 0, got %s"):format(tos
 check(opt.friction == nil or opt.friction >= 0, ("--friction must be >= 0, got %s"):format(tostring(opt.friction)))
 check(opt.workers == nil or (opt.workers >= 1 and opt.workers <= 64), ("--workers must be 1..64, got %s"):format(tostring(opt.workers)))
 check(opt.size == nil or (opt.size >= 64 and opt.size <= 2048), ("--size must be 64..2048 px, got %s"):format(tostring(opt.size)))
+check((opt.near == nil) == (opt.radius == nil), "--near and --radius go together")
+check(opt.radius == nil or (opt.radius > 0 and opt.radius < math.huge), ("--radius must be > 0, got %s"):format(tostring(opt.radius)))
+local near
+if opt.near then
+  local factor = (pipeline.units[opt.units or "m"] or 1) * (opt.scale or 1)
+  near = {}
+  for w in opt.near:gmatch("[^,]+") do near[#near + 1] = tonumber(w) and tonumber(w) * factor end
+  check(#near == 3 and near[1] and near[2] and near[3], ("--near must be X,Y,Z (three numbers), got '%s'"):format(opt.near))
+end
 local kinds
 if opt.kinds then
   kinds = {}
@@ -94,6 +108,7 @@ end
 local ok_plan, plan = pcall(pipeline.plan, ctx, object, {
   count = opt.count, k = opt.k, shapes = opt.shapes, kinds = kinds, refine = not opt.no_refine,
   hold = opt.hold, hold_top = opt.hold_top, progress = progress, workers = opt.workers, pictures = pictures,
+  near = near or nil, radius = opt.radius and opt.radius * (pipeline.units[opt.units or "m"] or 1) * (opt.scale or 1) or nil,
 })
 if not ok_plan then
   if pictures then pipeline.remove_tree(pictures.dir) end
@@ -112,21 +127,29 @@ end
 local info = report.object
 print(("object: %s (%s), hand shapes %s, %d candidates"):format(info.name, info.summary,
   plan.shapes and table.concat(plan.shapes, ", ") or "-", #report.candidates))
-print(("%-4s %-9s %-16s %5s %7s %7s %8s %4s %7s %5s  %s"):format("rank", "status", "hand shape", "poses", "fit mm",
-  "comfort", "epsilon", "FC", "gravity", "ms", "notes"))
+print(("%-4s %-8s %-16s %5s %7s %8s %4s %6s %-26s %-17s %7s %5s  %s"):format("rank", "status", "hand shape", "prior",
+  "comfort", "epsilon", "FC", "pen mm", "touching", "refinement", "gravity", "ms", "reasons"))
 local function f(v, p) return (type(v) == "number") and (p):format(v) or "-" end
 for _, c in ipairs(report.candidates) do
   local total = 0
   for _, v in pairs(c.times_ms) do if type(v) == "number" then total = total + v end end
-  print(("%-4d %-9s %-16s %5d %7s %7s %8s %4s %7s %5.0f  %s"):format(c.rank, c.status, c.hand_shape, c.group_size,
-    f(c.fit_rms_mm, "%.1f"), f(c.upper_body.comfort, "%.2f"), f(c.quality.epsilon, "%.4f"),
+  local touching = pipeline.touch_summary(c.contacts_per_part):gsub("(%a)%a+ (%d)", "%1%2"):gsub(", ", " ")
+  print(("%-4d %-8s %-16s %5s %7s %8s %4s %6s %-26s %-17s %7s %5.0f  %s"):format(c.rank, c.status, c.hand_shape,
+    f(c.prior, "%.1f"), f(c.upper_body.comfort, "%.2f"), f(c.quality.epsilon, "%.4f"),
     c.quality.force_closure == true and "yes" or (c.quality.force_closure == false and "no" or "-"),
+    f(c.penetration_mm, "%.2f"), touching, type(c.refine) == "table" and c.refine.status or "-",
     c.hold.status == "ok" and (c.hold.gravity_held .. "/6") or "-", total, table.concat(c.reasons, "; ")))
 end
+print(("valid candidates: %d of %d; hand shapes tried: %s"):format(report.valid_candidates, #report.candidates,
+  (function()
+    local t = {}
+    for _, x in ipairs(report.hand_shapes_tried) do t[#t + 1] = x.shape .. " (" .. (x.why or x.outcome) .. ")" end
+    return table.concat(t, ", ")
+  end)()))
 local t = report.times_ms
-print(("times ms: match %s, align %s, cluster %s, upper body %s, refine %s, close %s, quality %s, hold %s, render %s, total %s")
-  :format(f(t.match, "%.0f"), f(t.align, "%.0f"), f(t.cluster, "%.0f"), f(t.upper_body, "%.0f"), f(t.refine, "%.0f"),
-    f(t.close, "%.0f"), f(t.quality, "%.1f"), f(t.hold, "%.0f"), f(t.render, "%.0f"), f(t.total, "%.0f")))
+print(("times ms: match %s, align %s, cluster %s, upper body %s, contact %s, quality %s, hold %s, render %s, total %s")
+  :format(f(t.match, "%.0f"), f(t.align, "%.0f"), f(t.cluster, "%.0f"), f(t.upper_body, "%.0f"), f(t.contact, "%.0f"),
+    f(t.quality, "%.1f"), f(t.hold, "%.0f"), f(t.render, "%.0f"), f(t.total, "%.0f")))
 print(("report: %s"):format(graspsim.path_join(out, "report.html")))
 if plan.status ~= "ok" then
   io.stderr:write("graspsim: " .. tostring(plan.message) .. "\n")

@@ -81,7 +81,10 @@ M.object_defaults = {
   position = false,      -- {x, y, z} in W overrides it
   density = 1000.0,      -- kg/m^3 for the physics (water)
   mass = false,          -- kg; required for an open mesh (no volume)
-  friction = 0.8,        -- object's coefficient (bullet multiplies it with the hand's 0.8)
+  -- the friction coefficient of the hand-object pair, the one number the quality (its cone)
+  -- and the hold test (bullet's contact friction) both use: 0.64, bullet's product of its 0.8
+  -- defaults for the two bodies, within the 0.5-1.0 of skin on dry everyday materials
+  friction = 0.64,
 }
 
 -- source: a file path or a graspsim Mesh. -> object {mesh, info, name, path, X_WO, warnings,
@@ -120,7 +123,52 @@ function M.object(ctx, source, opts)
   local X_WO = la.translation(la.sub(p_WC, info.centroid))
   local name = o.name or (path and path:match("([^/]+)$") or info.name)
   return { mesh = mesh, info = info, name = name, path = path, X_WO = X_WO, warnings = warnings,
-           density = o.density, mass = o.mass or nil, friction = o.friction }
+           density = o.density, mass = o.mass or nil, friction = o.friction, form = M.object_form(info) }
+end
+
+-- the object's form and grasped size from its bounding box extents e1 <= e2 <= e3 (the mesh
+-- frame; scans and CAD parts come axis-aligned), in the terms of the grasp database's "for"
+-- (Cutkosky 1989: size and form choose the grasp): "thin" (e1 < 8 mm and e1 < e2 / 4; size
+-- e1, the thickness), "sphere" (e1 > 0.75 e3; size the mean extent), "disk" (e1 < 0.6 e2 and
+-- e2 > 0.75 e3; size e3, across), else "prismatic" (size sqrt(e1 e2), across the long axis).
+-- -> {form, size (m), extents = {e1, e2, e3}}
+function M.object_form(info)
+  local e = la.sub(info.bbox_max, info.bbox_min)
+  table.sort(e)
+  local form, size
+  if e[1] < 0.008 and e[1] < 0.25 * e[2] then
+    form, size = "thin", e[1]
+  elseif e[1] > 0.75 * e[3] then
+    form, size = "sphere", (e[1] + e[2] + e[3]) / 3
+  elseif e[1] < 0.6 * e[2] and e[2] > 0.75 * e[3] then
+    form, size = "disk", e[3]
+  else
+    form, size = "prismatic", math.sqrt(e[1] * e[2])
+  end
+  return { form = form, size = size, extents = e }
+end
+
+-- the human prior of hand shape `shape` for the object, in [0, 1]: the product of a size score
+-- (1 when the grasped size is in the shape's range of the database's "for", 0.5 up to 30%
+-- outside it, else 0) and a form score (1 when the object's form, M.object_form, is one the
+-- shape is for, else 0.5: the form is the whole object's, a tool's handle is not its head).
+-- size: the grasped size (m; default the object's). -> score, note
+function M.prior(ctx, object, shape, size)
+  local g = ctx.db:grasp(shape)
+  local f = { form = object.form.form, size = size or object.form.size }
+  local form_ok = #g.object.forms == 0
+  for _, x in ipairs(g.object.forms) do form_ok = form_ok or x == f.form end
+  local notes = {}
+  if not form_ok then notes[#notes + 1] = ("for %s objects, this is %s"):format(table.concat(g.object.forms, "/"), f.form) end
+  local lo, hi = g.object.size_min, g.object.size_max
+  local size_score = 1
+  if f.size < lo or f.size > hi then
+    local off = f.size < lo and (lo - f.size) / lo or (f.size - hi) / hi
+    size_score = off <= 0.3 and 0.5 or 0
+    notes[#notes + 1] = ("for %.0f-%.0f mm, this is %.0f mm"):format(lo * 1000, hi * 1000, f.size * 1000)
+  end
+  if #notes == 0 then notes[1] = ("fits (%s, %.0f mm)"):format(f.form, f.size * 1000) end
+  return size_score * (form_ok and 1 or 0.5), table.concat(notes, "; ")
 end
 
 -- ---------------------------------------------------------------------------------------------
@@ -292,6 +340,10 @@ M.refine_defaults = {
   -- to the same outcome (measured 2026-12-12 on the 12 wrist poses of each: the same statuses
   -- and adoptions with 100 and with 40)
   max_iterations = 40,
+  -- DIP = 2/3 PIP on the fingers (the human coupling, REFERENCE.md s8: 0.70 from loading the
+  -- deep flexor, Nimbarte 2008): without it the fingertip targets are met with swan-neck
+  -- postures (PIP straight, DIP flexed)
+  coupling = true,
 }
 
 -- targets: {thumb = p_O, ...} in the object frame, or nil: the system picks, for each fingertip
@@ -327,7 +379,7 @@ function M.refine(ctx, object, cand, targets, opts)
     return cand.refine
   end
   local r = graspsim.posture.fingers({ hand = ctx.hand, pose = cand.X_OH, start = cand.q }, picked,
-    { object = o.collision and object.mesh or nil, max_iterations = o.max_iterations })
+    { object = o.collision and object.mesh or nil, max_iterations = o.max_iterations, coupling = o.coupling })
   local adopted = (r.status == "solved" or r.status == "infeasible") and r.max_residual <= o.accept
   if adopted then cand.q = r.q end
   cand.refine = { status = r.status, targets = picked, tips = r.tips, max_residual = r.max_residual,
@@ -336,17 +388,91 @@ function M.refine(ctx, object, cand, targets, opts)
   return cand.refine
 end
 
+-- the object's size where a closed candidate holds it (m), the size its hand shape's "for"
+-- speaks of: for a shape that needs the palm, the object's extent along the palm normal
+-- through the middle of the shape's palm samples, from where the ray enters to where it last
+-- leaves within 120 mm (1 mm steps; a cup's cavity counts in, the hand spans it); else the
+-- distance from the thumb tip to the middle of the other touching fingertips (the grip
+-- aperture). nil when neither can be measured
+function M.local_size(ctx, object, cand)
+  local g = ctx.db:grasp(cand.shape)
+  if g.requires.palm then
+    local c, n = { 0, 0, 0 }, 0
+    for i, name in ipairs(g.contacts) do
+      if name:match("^palm") then c, n = la.add(c, g.samples[i].p), n + 1 end
+    end
+    if n == 0 then return nil end
+    local p = la.apply(cand.X_OH, la.scale(c, 1 / n))
+    local d = la.scale(la.axis(cand.X_OH, 3), -1)
+    local entry, exit
+    for k = 0, 125 do
+      local inside = object.sampled:distance(la.add(p, d, (k - 5) * 0.001)).inside
+      if inside and not entry then entry = k end
+      if entry and inside then exit = k + 1 end
+    end
+    return entry and (exit - entry) * 0.001 or nil
+  end
+  local tips = ctx.hand:fk(cand.q, cand.X_OH).fingertips
+  local touch = cand.closed and cand.closed.finger_touches or {}
+  local c, n = { 0, 0, 0 }, 0
+  for _, f in ipairs { "index", "middle", "ring", "little" } do
+    if touch[f] then c, n = la.add(c, tips[f]), n + 1 end
+  end
+  if n == 0 or not touch.thumb then return nil end
+  return la.distance(tips.thumb, la.scale(c, 1 / n))
+end
+
+-- ---------------------------------------------------------------------------------------------
+-- putting the palm on the surface (planner/palm_seating.h)
+
+M.seat_defaults = { max_backoff = 0.03, max_approach = 0.015 }
+
+-- moves the wrist along the palm normal so that the palm prisms just clear the object, and touch
+-- it when the hand shape needs the palm (its database "requires"). -> cand.seat = {status,
+-- offset, gap_before, gap}; cand.X_OH and cand.X_WH become the seated pose
+function M.seat(ctx, object, cand, opts)
+  local o = options(opts, M.seat_defaults, "pipeline.seat")
+  if not object.sampled then M.match(ctx, object) end
+  local t0 = clock()
+  local needed = ctx.db:grasp(cand.shape).requires.palm
+  local r = object.sampled:seat_palm(ctx.hand, cand.q, cand.X_OH, needed, {
+    touch_tolerance = M.close_defaults.touch_tolerance, max_backoff = o.max_backoff, max_approach = o.max_approach })
+  cand.X_OH = r.X_OH
+  cand.X_WH = la.mul(object.X_WO, r.X_OH)
+  cand.seat = { status = r.status, offset = r.offset, gap_before = r.gap_before, gap = r.gap, palm_needed = needed,
+                seconds = clock() - t0 }
+  cand.times.seat = cand.seat.seconds
+  return cand.seat
+end
+
 -- ---------------------------------------------------------------------------------------------
 -- closing the hand, quality, hold test (thesis Ch. 6 and the physics check)
 
-M.close_defaults = { max_step_deg = 4.0, touch_tolerance = 0.0008, fingers = false }
+-- a link touches the object when its gap is at most touch_tolerance (the closing stops it
+-- there; the validity check counts it as touching)
+M.close_defaults = { max_step_deg = 4.0, touch_tolerance = 0.0005, fingers = false }
 
--- -> cand.closed (graspsim.physics.close result); cand.q becomes the closed posture
+-- the fingers a hand shape names as contacts, in finger order (the ones the closing flexes;
+-- the others keep the shape's posture)
+function M.shape_fingers(ctx, shape)
+  local named = {}
+  for _, c in ipairs(ctx.db:grasp(shape).contacts) do
+    for _, f in ipairs(M.fingers) do
+      if c:sub(1, #f) == f then named[f] = true end
+    end
+  end
+  local list = {}
+  for _, f in ipairs(M.fingers) do if named[f] then list[#list + 1] = f end end
+  return list
+end
+
+-- fingers: false = the shape's fingers (M.shape_fingers). -> cand.closed (graspsim.physics.close
+-- result); cand.q becomes the closed posture
 function M.close(ctx, object, cand, opts)
   local o = options(opts, M.close_defaults, "pipeline.close")
   local t0 = clock()
   local closed = graspsim.physics.close(ctx.hand, object.mesh, {
-    pose = cand.X_OH, posture = cand.q, fingers = o.fingers or nil,
+    pose = cand.X_OH, posture = cand.q, fingers = o.fingers or M.shape_fingers(ctx, cand.shape),
     max_step_deg = o.max_step_deg, touch_tolerance = o.touch_tolerance })
   closed.seconds = clock() - t0
   cand.closed = closed
@@ -358,7 +484,8 @@ function M.close(ctx, object, cand, opts)
   return closed
 end
 
-M.quality_defaults = { mu = 0.64, edges = 8 }
+-- mu false: the object's friction (M.object_defaults.friction)
+M.quality_defaults = { mu = false, edges = 8 }
 
 -- contacts: the closed contacts (default) or an array of {p, n} in the object frame.
 -- -> cand.quality = {status, epsilon, force_closure, weakest_direction, contacts, seconds}
@@ -377,12 +504,12 @@ function M.quality(ctx, object, cand, contacts, opts)
     r = { status = "degenerate", epsilon = 0, signed_distance = 0, force_closure = false,
           weakest_direction = graspsim.json_null, message = "no contacts" }
   else
-    r = graspsim.quality.grasp(list, { object = object.mesh, mu = o.mu, edges = o.edges })
+    r = graspsim.quality.grasp(list, { object = object.mesh, mu = o.mu or object.friction, edges = o.edges })
   end
   cand.quality = { status = r.status, epsilon = r.epsilon, signed_distance = r.signed_distance,
                    force_closure = r.force_closure, weakest_direction = r.weakest_direction,
                    message = r.message, contacts = #list, contacts_without_normal = skipped,
-                   mu = o.mu, seconds = clock() - t0 }
+                   mu = o.mu or object.friction, seconds = clock() - t0 }
   if r.status == "failed" then
     cand.reasons[#cand.reasons + 1] = "quality computation failed: " .. tostring(r.message)
     cand.failed = true
@@ -391,10 +518,30 @@ function M.quality(ctx, object, cand, contacts, opts)
   return cand.quality
 end
 
+-- the person's maximum grip (N, Jamar dynamometer, right hand, ages 20-24, Mathiowetz et al.
+-- 1985: men 121.0 lb, women 70.4 lb; REFERENCE.md s8), by the hand preset's sex
+M.max_grip = { male = 538.0, female = 313.0 }
+
 M.hold_defaults = {
   tests = "gravity",   -- "full" (6 gravity + 12 ramps + weakest), "gravity" (6 directions), "none"
-  squeeze_force = false, -- N per finger (false: the physics default)
+  -- the grip: the total normal force the fingers' flexion muscles press with, N, or false for
+  -- the person's holding grip: grip_safety x the weight over the friction (the least total
+  -- normal force two opposed contacts need to carry the weight, with people's safety margin
+  -- over the slip force), at least grip_min, at most max_grip_fraction of the person's maximum
+  -- grip (M.max_grip; people hold light objects well below 30% of it, REFERENCE.md s8). It is
+  -- shared out over the touching digits; each presses its share into the compliant skin
+  -- (docs/physics.md, the squeeze)
+  grip = false,
+  grip_safety = 2.0, grip_min = 8.0, max_grip_fraction = 0.3,
 }
+
+-- the grip (N) for an object of mass m (kg) at friction mu. -> grip, the cap (N)
+function M.holding_grip(ctx, m, mu, opts)
+  local o = options(opts, M.hold_defaults, "pipeline.holding_grip")
+  local cap = o.max_grip_fraction * (M.max_grip[ctx.preset:match("^female") and "female" or "male"])
+  if o.grip then return o.grip, cap end
+  return math.min(cap, math.max(o.grip_min, o.grip_safety * m * 9.81 / math.max(mu, 1e-3))), cap
+end
 
 local function hold_summary(h, seconds)
   local gravity = {}
@@ -405,7 +552,7 @@ local function hold_summary(h, seconds)
            holds_gravity_all = h.holds_gravity_all, gravity = gravity,
            min_force_held = h.min_force_held, min_torque_held = h.min_torque_held,
            weakest_held = h.weakest_held, grip_force = h.grip_force, results = h.results,
-           warnings = h.warnings, seconds = seconds }
+           friction = h.friction, contacts = h.contacts, warnings = h.warnings, seconds = seconds }
 end
 
 -- -> cand.hold = {status ("ok" | "skipped"), gravity_held (0..6), holds_gravity_all, ...}
@@ -421,14 +568,147 @@ function M.hold(ctx, object, cand, opts)
       error(("pipeline.hold: tests must be full, gravity or none, got '%s'"):format(tostring(o.tests)), 2)
     end
     local full = o.tests == "full"
+    local mass = object.mass or object.density * object.info.volume
+    local grip = M.holding_grip(ctx, mass, object.friction, o)
+    -- the touching digits share the grip
+    local digits = 0
+    for _, f in ipairs(M.fingers) do
+      if cand.closed and cand.closed.finger_touches[f] then digits = digits + 1 end
+    end
     local h = graspsim.physics.hold(ctx.hand, object.mesh, cand.q, {
-      pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction,
-      squeeze_force = o.squeeze_force or nil,
+      pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction, hand_friction = 1.0,
+      squeeze_force = grip / math.max(digits, 1),
       gravity_tests = true, force_ramps = full, torque_ramps = full, weakest_direction = full })
     cand.hold = hold_summary(h, clock() - t0)
+    cand.hold.grip_effort = grip
   end
   cand.times.hold = cand.hold.seconds
   return cand.hold
+end
+
+-- a closed hand whose colliders still overlap the object (a thumb the closing cannot open out,
+-- a palm the seating could not clear) moves, at most `rounds` times, out along the surface
+-- normal at its deepest collider by that depth (+ half the touch tolerance) and closes again
+-- (the closing opens overlapping fingers first). -> the rounds taken
+function M.clear_overlap(ctx, object, cand, rounds)
+  local limit = M.validate_defaults.max_penetration
+  local taken = 0
+  for _ = 1, rounds or 2 do
+    local cl = object.sampled:clearance(ctx.hand, cand.q, cand.X_OH)
+    local deepest, depth = nil, 0
+    for _, c in ipairs(cl) do
+      if -c.gap > depth then deepest, depth = c, -c.gap end
+    end
+    if depth <= limit then break end
+    local n = object.sampled:distance(deepest.p).normal
+    local move = la.translation(la.scale(n, depth + 0.5 * M.close_defaults.touch_tolerance))
+    cand.X_OH = la.mul(move, cand.X_OH)
+    cand.X_WH = la.mul(object.X_WO, cand.X_OH)
+    M.close(ctx, object, cand)
+    taken = taken + 1
+  end
+  cand.overlap_rounds = taken
+  return taken
+end
+
+-- ---------------------------------------------------------------------------------------------
+-- validity: is the candidate a real grasp, and one a person makes
+
+M.validate_defaults = {
+  max_penetration = 0.001,  -- m: no collider deeper than this (the skin may compress, not overlap)
+  -- a flexed finger's DIP/PIP ratio stays in this range (REFERENCE.md s8: 0.70 from loading the
+  -- deep flexor, Nimbarte 2008; 0.6-0.7 in GraspIt's human eigengrasps), checked when PIP >=
+  -- flexed_pip_deg; a swan neck is PIP < swan_pip_deg with DIP > swan_dip_deg
+  dip_pip_min = 0.3, dip_pip_max = 1.1, flexed_pip_deg = 20,
+  swan_pip_deg = 15, swan_dip_deg = 30,
+  limit_margin_deg = 0.5,   -- a joint this close to a limit is at it
+}
+
+local function joint_of(ctx, label)
+  local i = ctx.hand:joint_index(label)
+  return i
+end
+
+-- the posture checks of a person's fingers on the fingers the closing moved: -> reasons (array)
+function M.posture_reasons(ctx, cand, touching, opts)
+  local o = options(opts, M.validate_defaults, "pipeline.posture_reasons")
+  local reasons = {}
+  local joints = ctx.hand:joints()
+  local q = cand.q
+  for _, f in ipairs(M.shape_fingers(ctx, cand.shape)) do
+    if f ~= "thumb" then
+      local pip, dip = joint_of(ctx, f .. "_pip_flexion"), joint_of(ctx, f .. "_dip_flexion")
+      local p, d = math.deg(q[pip]), math.deg(q[dip])
+      if p < o.swan_pip_deg and d > o.swan_dip_deg then
+        reasons[#reasons + 1] = ("%s finger swan neck (PIP %.0f deg, DIP %.0f deg)"):format(f, p, d)
+      elseif p >= o.flexed_pip_deg and (d / p < o.dip_pip_min or d / p > o.dip_pip_max) then
+        reasons[#reasons + 1] = ("%s finger DIP/PIP %.2f outside %.1f-%.1f (PIP %.0f, DIP %.0f deg)"):format(
+          f, d / p, o.dip_pip_min, o.dip_pip_max, p, d)
+      end
+    end
+    if not touching[f] then
+      for i, jt in ipairs(joints) do
+        if jt.finger == f and jt.label:match("flexion") then
+          local margin = math.rad(o.limit_margin_deg)
+          if q[i] >= jt.upper - margin then
+            reasons[#reasons + 1] = ("%s at its limit (%.0f deg) without touching"):format(jt.label:gsub("_", " "),
+              math.deg(jt.upper))
+          end
+        end
+      end
+    end
+  end
+  return reasons
+end
+
+-- the validity of a closed candidate (after the quality and, where it ran, the hold test):
+-- force closure; no collider deeper than max_penetration (exact mesh distance, planner/
+-- hand_clearance.h); the parts of the hand its shape needs touching (database "requires";
+-- touch: gap <= the closing's touch tolerance); where the hold test ran, all 6 gravity
+-- directions held; and finger postures a person makes (M.posture_reasons).
+-- -> cand.validity = {valid, reasons, penetration, deepest, touching = {palm = n, thumb = n,
+-- ...} (colliders touching per part), colliders}
+function M.validate(ctx, object, cand, opts)
+  local o = options(opts, M.validate_defaults, "pipeline.validate")
+  if not object.sampled then M.match(ctx, object) end
+  local touch = M.close_defaults.touch_tolerance
+  local cl = object.sampled:clearance(ctx.hand, cand.q, cand.X_OH)
+  local reasons = {}
+  local deepest, depth = nil, 0
+  local count = { palm = 0, thumb = 0, index = 0, middle = 0, ring = 0, little = 0 }
+  local touching = {}
+  for _, c in ipairs(cl) do
+    if -c.gap > depth then deepest, depth = c, -c.gap end
+    if c.gap <= touch then
+      count[c.finger] = count[c.finger] + 1
+      touching[c.finger] = true
+    end
+  end
+  local q = cand.quality
+  if not q or q.force_closure ~= true then reasons[#reasons + 1] = "not force closure" end
+  if depth > o.max_penetration then
+    reasons[#reasons + 1] = ("penetration %.1f mm at the %s"):format(depth * 1000, deepest.name:gsub("_", " "))
+  end
+  local need = ctx.db:grasp(cand.shape).requires
+  if need.palm and not touching.palm then reasons[#reasons + 1] = "the palm does not touch" end
+  if need.thumb and not touching.thumb then reasons[#reasons + 1] = "the thumb does not touch" end
+  local fingers = 0
+  for _, f in ipairs { "index", "middle", "ring", "little" } do if touching[f] then fingers = fingers + 1 end end
+  if fingers < need.fingers then
+    reasons[#reasons + 1] = ("%d of the %d fingers it needs touch"):format(fingers, need.fingers)
+  end
+  local h = cand.hold
+  if h and h.status == "ok" then
+    if not h.settled then reasons[#reasons + 1] = "does not settle in physics" end
+    for _, d in ipairs { "-z", "+z", "-x", "+x", "-y", "+y" } do
+      if h.gravity["gravity " .. d] == false then reasons[#reasons + 1] = "drops under gravity " .. d end
+    end
+  end
+  for _, r in ipairs(M.posture_reasons(ctx, cand, touching, o)) do reasons[#reasons + 1] = r end
+  cand.validity = { valid = #reasons == 0, reasons = reasons, penetration = depth,
+                    deepest = deepest and deepest.name or nil, touching = count, colliders = cl,
+                    hold_tested = h ~= nil and h.status == "ok" }
+  return cand.validity
 end
 
 -- ---------------------------------------------------------------------------------------------
@@ -550,22 +830,25 @@ function M.sheet_path(dir) return graspsim.path_join(dir, "sheet.png") end
 
 M.plan_defaults = {
   count = 1000,           -- object samples
-  shapes = 8,             -- try this many hand shapes in turn (power first) until enough align
-  aligning_shapes = 2,    -- pool the candidates of up to this many hand shapes that align (the
-                          -- next shape is tried only while fewer than pool x k poses are found)
+  shapes = 12,            -- try at most this many hand shapes (power first; human prior, match rank)
+  aligning_shapes = 4,    -- carry the candidates of up to this many hand shapes that align
+  per_shape = 2,          -- candidates carried per hand shape (its best upper-body postures)
   kinds = false,          -- allowed kinds, e.g. {power = true} (false: power and precision)
-  k = 4,                  -- candidates wanted (alignment groups)
-  pool = 3,               -- the alignments are grouped into pool x k groups; the upper body is
-                          -- solved for every group's pose and the k best kept (the thesis's
-                          -- upper-body filter, Fig. 4.7 right)
+  k = 4,                  -- candidates reported (the best k of all carried)
+  pool = 3,               -- each shape's alignments are grouped into pool x per_shape groups;
+                          -- the upper body is solved for every group's pose and the per_shape
+                          -- best kept (the thesis's upper-body filter, Fig. 4.7 right)
   refine = true,          -- fingertip refinement with system-picked targets
   hold = "gravity",       -- hold test: "full", "gravity" or "none"
-  hold_top = 1,           -- run the hold test on the best this many candidates only (the slow stage)
+  hold_top = 4,           -- hold-test at most this many valid candidates, best first, until one holds
   progress = false,       -- a function(message) called as stages start (e.g. to stderr)
   epsilon_d = 0.006, distance_threshold = 0.008,
   relax_threshold = 1.25, -- the second pass's factor on distance_threshold (false: no second pass)
   objective = "discomfort", reject_uncomfortable = false,
   reach_min_cos = 0.0,    -- the reach prior (M.reach_filter); false: off
+  -- a region of the object (its mesh frame): only hand poses whose contact samples' centroid
+  -- lies within radius (m) of near = {x, y, z} are kept (false: the whole object)
+  near = false, radius = false,
   -- processes for the per-candidate stages (upper body, fingertips, closing); false: the
   -- processors, at most 4 (graspsim.parallel). The results do not depend on it
   workers = false,
@@ -575,16 +858,29 @@ M.plan_defaults = {
   pictures = false,
 }
 
--- candidates first: usable ones (reachable, comfortable, touching), then by hold result,
--- epsilon and comfort
+-- the status of a candidate: "failed" (a computation failed), "rejected" (an earlier stage
+-- ruled it out: unreachable, no touch), "invalid" (not a real grasp: cand.validity.reasons),
+-- "awkward" (valid, the posture near a joint limit), "ok" (valid)
+local function candidate_status(c)
+  if c.failed then return "failed" end
+  if #c.reasons > 0 then return "rejected" end
+  if not (c.validity and c.validity.valid) then return "invalid" end
+  return c.awkward and "awkward" or "ok"
+end
+M.candidate_status = candidate_status
+
+-- candidates first: valid ones, then by the human prior of their hand shape, comfort, hold
+-- result, epsilon and discomfort
 local function rank_candidates(list)
   local function key(c)
+    local valid = (#c.reasons == 0 and c.validity and c.validity.valid) and 1 or 0
+    local verified = (valid == 1 and c.validity.hold_tested) and 1 or 0  -- held in physics
     local usable = (#c.reasons == 0) and 1 or 0
     local comfortable = c.awkward and 0 or 1
     local gravity = c.hold and c.hold.gravity_held or 0
     local eps = c.quality and c.quality.epsilon or 0
     local discomfort = c.body and c.body.comfort and c.body.comfort.discomfort or math.huge
-    return { usable, comfortable, gravity, eps, -discomfort }
+    return { valid, verified, usable, c.prior or 0, comfortable, gravity, eps, -discomfort }
   end
   table.sort(list, function(a, b)
     local ka, kb = key(a), key(b)
@@ -595,80 +891,134 @@ local function rank_candidates(list)
   end)
   for i, c in ipairs(list) do
     c.rank = i
-    c.status = c.failed and "failed" or (#c.reasons > 0 and "rejected" or (c.awkward and "awkward" or "ok"))
+    c.status = candidate_status(c)
   end
 end
 
--- -> plan {match, aligned = {per tried shape}, clusters, candidates (ranked), times, status,
---          message}. status: "ok" (at least one usable candidate), "no_alignment",
---          "no_usable_candidate"
+-- the alignments of `aligned` whose contact samples' centroid lies within radius of near (O)
+local function near_filter(ctx, aligned, near, radius)
+  local samples = ctx.db:grasp(aligned.shape).samples
+  local c_H = { 0, 0, 0 }
+  for _, smp in ipairs(samples) do c_H = la.add(c_H, smp.p) end
+  c_H = la.scale(c_H, 1 / #samples)
+  local kept = {}
+  for _, a in ipairs(aligned.alignments) do
+    if la.distance(la.apply(a.pose, c_H), near) <= radius then kept[#kept + 1] = a end
+  end
+  local r = {}
+  for k, v in pairs(aligned) do r[k] = v end
+  r.alignments = kept
+  r.rejected_region = #aligned.alignments - #kept
+  return r
+end
+
+-- -> plan {match, aligned = {per tried shape}, tried = {per shape: why kept or dropped},
+--          candidates (ranked), times, status, message}. status: "ok" (a valid candidate),
+--          "no_alignment", "no_valid_grasp"
 function M.plan(ctx, object, opts)
   local o = options(opts, M.plan_defaults, "pipeline.plan")
   local say = o.progress or function() end
-  local plan = { times = {}, aligned = {}, candidates = {} }
+  local plan = { times = {}, aligned = {}, candidates = {}, tried = {} }
   local t_start = clock()
+  if (o.near and not o.radius) or (o.radius and not o.near) then
+    error("pipeline.plan: near and radius go together", 2)
+  end
+  if o.radius and not (type(o.radius) == "number" and o.radius > 0) then
+    error(("pipeline.plan: radius must be a positive number, got %s"):format(tostring(o.radius)), 2)
+  end
 
   say(("matching %d hand shapes against %s"):format(#ctx.db, object.name))
   plan.match = M.match(ctx, object, { count = o.count })
   plan.times.match = plan.match.seconds
 
-  -- the best-ranked allowed shape that aligns: power shapes first (a person holds a tool or a
-  -- mug with the whole hand when it can), then precision shapes, each in rank order
+  -- the allowed shapes, power first (a person holds a tool or a mug with the whole hand when
+  -- it can), then precision; within a kind by the human prior at the whole object's size, then
+  -- the match rank. (That prior only orders the search: a tool's bounding box is its head, not
+  -- its handle; the candidates are ranked by the prior at the size the hand holds,
+  -- M.local_size.)
   local kinds = o.kinds or { power = true, precision = true }
   local order = {}
-  for _, kind in ipairs { "power", "precision", "non-prehensile" } do
-    for _, r in ipairs(plan.match.ranking) do
-      if r.kind == kind then order[#order + 1] = r end
+  local kind_order = { power = 1, precision = 2, ["non-prehensile"] = 3 }
+  for i, r in ipairs(plan.match.ranking) do
+    if kinds[r.kind] then
+      local prior, note = M.prior(ctx, object, r.name)
+      order[#order + 1] = { name = r.name, kind = r.kind, rank = i, prior = prior, prior_note = note }
     end
   end
-  -- a second pass with the distance threshold relaxed by relax_threshold when no shape fits
-  -- (scans leave samples a little off a curved wall: the YCB mug fits power_sphere at 10 mm)
-  local tried, aligned, found, total = 0, nil, {}, 0
+  table.sort(order, function(a, b)
+    if a.kind ~= b.kind then return kind_order[a.kind] < kind_order[b.kind] end
+    if a.prior ~= b.prior then return a.prior > b.prior end
+    return a.rank < b.rank
+  end)
+  -- at most aligning_shapes - 1 shapes of one kind, so that both kinds are tried
+  local per_kind = {}
+  -- a second pass with the distance threshold relaxed by relax_threshold for the shapes that
+  -- did not fit (scans leave samples a little off a curved wall: the YCB mug fits power_sphere
+  -- at 10 mm)
+  local found = {}
   plan.times.align = 0
   local thresholds = { o.distance_threshold }
   if o.relax_threshold then thresholds[2] = o.distance_threshold * o.relax_threshold end
+  local done = {}
   for _, threshold in ipairs(thresholds) do
-    tried = 0
+    local tried = 0
     for _, r in ipairs(order) do
-      if tried >= o.shapes then break end
-      if kinds[r.kind] then
-        tried = tried + 1
+      if tried >= o.shapes or #found >= o.aligning_shapes then break end
+      local kind_full = (per_kind[r.kind] or 0) >= math.max(1, o.aligning_shapes - 1)
+      if not kind_full then tried = tried + 1 end
+      if not done[r.name] and not kind_full then
         say(("aligning %s (distance threshold %.1f mm)"):format(r.name, threshold * 1000))
         local a = M.align(ctx, object, r.name, { epsilon_d = o.epsilon_d, distance_threshold = threshold })
         plan.times.align = plan.times.align + a.seconds
-        plan.aligned[#plan.aligned + 1] = { shape = r.name, alignments = #a.alignments, triangles = a.triangles,
-          rejected_distance = a.rejected_distance, rejected_penetration = a.rejected_penetration,
-          distance_threshold = threshold }
+        local record = { shape = r.name, kind = r.kind, match_rank = r.rank, prior = r.prior, prior_note = r.prior_note,
+          alignments = #a.alignments, triangles = a.triangles, rejected_distance = a.rejected_distance,
+          rejected_penetration = a.rejected_penetration, distance_threshold = threshold }
+        plan.aligned[#plan.aligned + 1] = record
+        if o.near and #a.alignments > 0 then
+          a = near_filter(ctx, a, o.near, o.radius)
+          record.rejected_region = a.rejected_region
+        end
         -- the reach prior (keeps the unfiltered set when it leaves nothing: the upper body then
         -- judges them all)
         if o.reach_min_cos and #a.alignments > 0 then
           local kept = M.reach_filter(ctx, object, a, o.reach_min_cos)
-          plan.rejected_reach = (plan.rejected_reach or 0) + kept.rejected_reach
+          record.rejected_reach = kept.rejected_reach
           if #kept.alignments > 0 then a = kept end
         end
         if #a.alignments > 0 then
           found[#found + 1] = a
-          total = total + #a.alignments
-          -- another shape only while the poses found are fewer than the groups wanted
-          if #found >= o.aligning_shapes or total >= o.k * o.pool then break end
+          a.prior = r.prior
+          done[r.name] = true
+          per_kind[r.kind] = (per_kind[r.kind] or 0) + 1
+          record.kept = #a.alignments
         end
       end
     end
-    if #found > 0 then break end
   end
-  aligned = found[1]
-  if not aligned then
+  -- one entry per shape: its last attempt (the relaxed threshold when the first did not fit)
+  local index = {}
+  for _, r in ipairs(plan.aligned) do
+    local t = { shape = r.shape, prior = r.prior, prior_note = r.prior_note, match_rank = r.match_rank,
+      alignments = r.kept or 0, distance_threshold = r.distance_threshold,
+      outcome = (r.kept or 0) > 0 and "aligned" or (o.near and r.alignments > 0 and "no pose in the region" or "does not align") }
+    if index[r.shape] then plan.tried[index[r.shape]] = t else
+      plan.tried[#plan.tried + 1] = t
+      index[r.shape] = #plan.tried
+    end
+  end
+  if #found == 0 then
     plan.status = "no_alignment"
-    plan.message = ("%s: none of the %d best-ranked hand shapes aligns with the surface "
-      .. "(try more samples, a larger distance threshold, or check the units)"):format(object.name, tried)
+    plan.message = ("%s: none of the %d hand shapes tried aligns with the surface%s "
+      .. "(try more samples, a larger distance threshold, or check the units)"):format(object.name, #plan.tried,
+      o.near and " in the region" or "")
     plan.times.total = clock() - t_start
     return plan
   end
-  plan.shape = aligned.shape
+  plan.shape = found[1].shape
   plan.shapes = {}
   plan.times.cluster = 0
   plan.clusters = { groups = {} }
-  local groups = o.k == 0 and 0 or o.k * o.pool
+  local groups = o.k == 0 and 0 or o.per_shape * o.pool
   local pool = {}
   for _, a in ipairs(found) do
     plan.shapes[#plan.shapes + 1] = a.shape
@@ -676,12 +1026,11 @@ function M.plan(ctx, object, opts)
       groups == 0 and "automatic" or tostring(groups)))
     local clusters = M.cluster(ctx, a, { k = groups })
     plan.times.cluster = plan.times.cluster + clusters.seconds
-    -- the upper body for every group; the k best postures over all shapes go on (reachable
-    -- and comfortable first, then by discomfort, then by group size)
     for _, grp in ipairs(clusters.groups) do
       plan.clusters.groups[#plan.clusters.groups + 1] = grp
       local cand = M.candidate(ctx, object, a.shape, a.alignments[grp.medoid], grp.size)
       cand.order = #pool + 1
+      cand.prior = a.prior
       pool[#pool + 1] = cand
     end
   end
@@ -709,10 +1058,17 @@ function M.plan(ctx, object, opts)
   plan.pool = #pool
   plan.pool_usable = 0
   for _, c in ipairs(pool) do if #c.reasons == 0 then plan.pool_usable = plan.pool_usable + 1 end end
-  local keep = o.k == 0 and math.max(1, #plan.clusters.groups // math.max(1, o.pool)) or o.k
-  for i = 1, math.min(keep, #pool) do plan.candidates[i] = pool[i] end
-  -- fingertips and closing per candidate (independent, in worker processes; each stage's time
-  -- is its wall time), then the quality
+  -- the per_shape best postures of every shape go on (k = 0: one per pool groups)
+  local per_shape = o.k == 0 and math.max(1, #plan.clusters.groups // math.max(1, o.pool * #found)) or o.per_shape
+  local taken = {}
+  for _, c in ipairs(pool) do
+    if (taken[c.shape] or 0) < per_shape then
+      taken[c.shape] = (taken[c.shape] or 0) + 1
+      plan.candidates[#plan.candidates + 1] = c
+    end
+  end
+  -- fingertips, seating and closing per candidate (independent, in worker processes; each
+  -- stage's time is its wall time), then the quality and the validity
   local function each(stage, fn, first)
     local t = clock()
     plan.candidates = parallel.map(plan.candidates, function(cand)
@@ -722,11 +1078,7 @@ function M.plan(ctx, object, opts)
     plan.times[stage] = clock() - t
   end
   local n_cand = #plan.candidates
-  if o.refine then
-    say(("fingertips of %d candidates"):format(n_cand))
-    each("refine", function(cand) M.refine(ctx, object, cand) end)
-  end
-  say(("closing %d candidates, quality"):format(n_cand))
+  say(("fingertips, palm and closing of %d candidates"):format(n_cand))
   -- the display world now, here: its object's collision tree is the one every closing world
   -- and the picture worker use (shared by mesh content), built once before the workers fork
   if o.pictures then M.render_world(ctx, object) end
@@ -734,13 +1086,35 @@ function M.plan(ctx, object, opts)
   local prepare = o.hold ~= "none" and o.hold_top > 0 and (object.info.closed or object.mass) and function()
     graspsim.physics.prepare(object.mesh)
   end or nil
-  each("close", function(cand) M.close(ctx, object, cand) end, prepare)
+  each("contact", function(cand)
+    if o.refine then M.refine(ctx, object, cand) end
+    local X_start = cand.X_WH
+    M.seat(ctx, object, cand)
+    if not cand.failed then
+      M.close(ctx, object, cand)
+      M.clear_overlap(ctx, object, cand)
+    end
+    -- a wrist that moved farther than the upper body's tolerance is reached again
+    local moved = la.distance(la.position(X_start), la.position(cand.X_WH))
+    if moved > M.upper_body_defaults.tolerance and #cand.reasons == 0 and not cand.failed then
+      cand.awkward = nil
+      M.upper_body(ctx, object, cand, body_opts)
+    end
+  end, prepare)
   local t_quality = clock()
   for _, cand in ipairs(plan.candidates) do
-    if not cand.failed then M.quality(ctx, object, cand) end
+    if not cand.failed then
+      M.quality(ctx, object, cand)
+      M.validate(ctx, object, cand)
+      -- the human prior at the size the hand holds
+      cand.local_size = M.local_size(ctx, object, cand)
+      if cand.local_size then cand.prior, cand.prior_note = M.prior(ctx, object, cand.shape, cand.local_size) end
+    end
   end
   plan.times.quality = clock() - t_quality
   rank_candidates(plan.candidates)
+  -- the k best are reported
+  while #plan.candidates > math.max(o.k, 1) and o.k > 0 do table.remove(plan.candidates) end
 
   -- the pictures in a worker process while the hold test runs (they show the postures, which
   -- the hold test does not change; write_report names them by rank). Not once this process
@@ -752,15 +1126,22 @@ function M.plan(ctx, object, opts)
     if pictures then say(("pictures of %d candidates (while the hold test runs)"):format(#cands)) end
   end
 
-  -- the hold test on the best candidates (it is the slow stage)
+  -- the hold test on the best valid candidates until one holds (it is the slow stage)
   local hold_ok, hold_err = pcall(function()
-    for i, cand in ipairs(plan.candidates) do
-      if i <= o.hold_top and cand.closed and not cand.failed then
+    local tested, held = 0, nil
+    for _, cand in ipairs(plan.candidates) do
+      if (cand.status == "ok" or cand.status == "awkward") and tested < o.hold_top and not held then
+        tested = tested + 1
         say(("candidate %d: hold test (%s)"):format(cand.order, o.hold))
         M.hold(ctx, object, cand, { tests = o.hold })
+        M.validate(ctx, object, cand)
+        cand.status = candidate_status(cand)
+        if cand.validity.valid or cand.hold.status ~= "ok" then held = cand end
       else
         cand.hold = cand.hold or { status = "skipped", reason = cand.failed and "an earlier stage failed"
-          or (cand.closed and "not among the best " .. o.hold_top or "not closed"), seconds = 0 }
+          or (cand.status ~= "ok" and cand.status ~= "awkward" and "not a valid grasp")
+          or (held and "not needed: a candidate ranked before it held")
+          or ("not among the " .. o.hold_top .. " tested"), seconds = 0 }
       end
     end
   end)
@@ -772,25 +1153,51 @@ function M.plan(ctx, object, opts)
   if not hold_ok then error(hold_err, 0) end
   rank_candidates(plan.candidates)
 
-  local usable = 0
+  local valid = 0
   for _, c in ipairs(plan.candidates) do
-    if c.status == "ok" or c.status == "awkward" then usable = usable + 1 end
+    if c.status == "ok" or c.status == "awkward" then valid = valid + 1 end
   end
-  plan.usable = usable
-  if usable > 0 then
+  plan.usable = valid
+  plan.valid = valid
+  for _, t in ipairs(plan.tried) do
+    local best
+    for _, c in ipairs(plan.candidates) do
+      if c.shape == t.shape and (not best or c.rank < best.rank) then best = c end
+    end
+    if best then
+      t.best_rank, t.best_status = best.rank, best.status
+      t.why = (best.status == "ok" and "valid") or (best.status == "awkward" and "valid, awkward posture")
+        or table.concat(M.candidate_reasons(best), "; ")
+    elseif t.outcome == "aligned" then
+      t.why = "its candidates ranked below the best " .. #plan.candidates
+    else
+      t.why = t.outcome
+    end
+  end
+  if valid > 0 then
     plan.status = "ok"
   else
-    plan.status = "no_usable_candidate"
+    plan.status = "no_valid_grasp"
     local why = {}
-    for _, c in ipairs(plan.candidates) do why[#why + 1] = ("candidate %d: %s"):format(c.order, table.concat(c.reasons, "; ")) end
+    for _, c in ipairs(plan.candidates) do
+      why[#why + 1] = ("candidate %d (%s): %s"):format(c.rank, c.shape, table.concat(M.candidate_reasons(c), "; "))
+    end
     if #plan.candidates == 0 then
-      plan.message = ("%s: the %d alignments of %s form no group"):format(object.name, #aligned.alignments, aligned.shape)
+      plan.message = ("%s: the alignments of %s form no group"):format(object.name, table.concat(plan.shapes, ", "))
     else
-      plan.message = ("%s: no usable grasp among %d candidates (%s)"):format(object.name, #plan.candidates, table.concat(why, "; "))
+      plan.message = ("%s: no valid grasp among %d candidates (%s)"):format(object.name, #plan.candidates, table.concat(why, "; "))
     end
   end
   plan.times.total = clock() - t_start
   return plan
+end
+
+-- every reason a candidate is not ok: the stages' and the validity's
+function M.candidate_reasons(cand)
+  local r = {}
+  for _, x in ipairs(cand.reasons) do r[#r + 1] = x end
+  for _, x in ipairs(cand.validity and cand.validity.reasons or {}) do r[#r + 1] = x end
+  return r
 end
 
 -- ---------------------------------------------------------------------------------------------
@@ -831,9 +1238,13 @@ function M.candidate_record(ctx, cand)
   local q = cand.quality or {}
   local h = cand.hold or {}
   local b = cand.body or {}
+  local v = cand.validity or {}
   return {
-    rank = cand.rank, status = cand.status, reasons = cand.reasons,
+    rank = cand.rank, status = cand.status, reasons = M.candidate_reasons(cand),
+    valid = cand.validity and cand.validity.valid or false,
     hand_shape = cand.shape, hand_shape_label = cand.shape_label, kind = cand.kind,
+    prior = cand.prior or null, prior_note = cand.prior_note or null,
+    grasped_size_mm = cand.local_size and round(cand.local_size * 1000, 2) or null,
     group_size = cand.group_size, fit_rms_mm = round(cand.fit_rms * 1000, 3),
     wrist = {
       position = vec_round(la.position(cand.X_WH), 6),
@@ -851,16 +1262,24 @@ function M.candidate_record(ctx, cand)
     },
     refine = cand.refine and { status = cand.refine.status, adopted = cand.refine.adopted,
       max_residual_mm = cand.refine.max_residual and round(cand.refine.max_residual * 1000, 3) or null } or null,
+    seat = cand.seat and { status = cand.seat.status, offset_mm = round(cand.seat.offset * 1000, 3),
+      palm_gap_before_mm = cand.seat.gap_before < math.huge and round(cand.seat.gap_before * 1000, 3) or null } or null,
     contacts = cand.closed and #cand.closed.contacts or 0,
     touching = cand.closed and cand.closed.touching or {},
-    penetration_mm = cand.closed and round(cand.closed.penetration.max_depth * 1000, 3) or null,
+    -- colliders touching (gap <= the touch tolerance) per part of the hand
+    contacts_per_part = v.touching or null,
+    -- the deepest overlap of any collider with the object (exact mesh distance)
+    penetration_mm = v.penetration and round(v.penetration * 1000, 3) or null,
+    deepest_collider = v.deepest or null,
     quality = { status = q.status or null, epsilon = q.epsilon and round(q.epsilon, 8) or null,
                 force_closure = q.force_closure == nil and null or q.force_closure, mu = q.mu or null },
     hold = { status = h.status or null, reason = h.reason or null, gravity_held = h.gravity_held or null,
              holds_gravity_all = h.holds_gravity_all == nil and null or h.holds_gravity_all,
              gravity = h.gravity or null, settled = h.settled == nil and null or h.settled,
              min_force_held_N = h.min_force_held or null, min_torque_held_Nm = h.min_torque_held or null,
-             mass_kg = h.mass or null },
+             mass_kg = h.mass or null, friction = h.friction or null,
+             grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
+             grip_force_N = h.grip_force and round(h.grip_force, 3) or null },
     times_ms = times,
     image = cand.image or null, hand_image = cand.hand_image or null,
   }
@@ -883,6 +1302,16 @@ local function present(v)
   return v
 end
 
+-- "palm 3, thumb 1, index 2, ..." from a candidate record's contacts_per_part
+function M.touch_summary(per_part)
+  if not present(per_part) then return "-" end
+  local t = {}
+  for _, p in ipairs { "palm", "thumb", "index", "middle", "ring", "little" } do
+    if (per_part[p] or 0) > 0 then t[#t + 1] = ("%s %d"):format(p, per_part[p]) end
+  end
+  return #t > 0 and table.concat(t, ", ") or "none"
+end
+
 local function html_report(report)
   local h = {}
   local function w(s) h[#h + 1] = s end
@@ -897,18 +1326,38 @@ local function html_report(report)
     html_escape(report.person.side), html_escape(report.person.preset), report.person.stature, report.seed,
     html_escape(report.status), present(report.message) and (" &mdash; " .. html_escape(report.message)) or ""))
   for _, warning in ipairs(report.object.warnings) do w("<p>Warning: " .. html_escape(warning) .. "</p>") end
-  w("<h2>Candidates</h2><table><tr><th>rank</th><th>status</th><th>hand shape</th><th>poses</th><th>fit mm</th>"
-    .. "<th>comfort</th><th>epsilon</th><th>force closure</th><th>gravity held</th><th>contacts</th>"
-    .. "<th>time ms</th><th class=\"l\">notes</th></tr>")
+  w("<h2>Candidates</h2><p><b>ok</b>: a valid grasp (force closure, no collider deeper than 1 mm, the parts "
+    .. "of the hand its shape needs touching, every gravity direction held where the hold test ran, human "
+    .. "finger postures); <b>awkward</b>: valid, the body near a joint limit; <b>invalid</b>: not a real grasp, "
+    .. "for the reasons given; <b>rejected</b>: ruled out before (unreachable).</p>")
+  w("<table><tr><th>rank</th><th>status</th><th>hand shape</th><th>prior</th><th>poses</th>"
+    .. "<th>comfort</th><th>epsilon</th><th>force closure</th><th>penetration mm</th><th>touching</th>"
+    .. "<th>refinement</th><th>palm</th><th>gravity held</th><th>time ms</th><th class=\"l\">reasons</th></tr>")
   for _, c in ipairs(report.candidates) do
     local total = 0
     for _, v in pairs(c.times_ms) do if type(v) == "number" then total = total + v end end
-    w(("<tr><td>%d</td><td class=\"l %s\">%s</td><td class=\"l\">%s</td><td>%d</td><td>%s</td><td>%s</td>"
-      .. "<td>%s</td><td>%s</td><td>%s</td><td>%d</td><td>%.0f</td><td class=\"l\">%s</td></tr>"):format(
-      c.rank, c.status, c.status, html_escape(c.hand_shape), c.group_size, fmt(c.fit_rms_mm, "%.1f"),
+    local notes = {}
+    for _, r in ipairs(c.reasons) do notes[#notes + 1] = r end
+    if #c.upper_body.near_limit > 0 then
+      notes[#notes + 1] = "near a limit: " .. table.concat(c.upper_body.near_limit, ", ")
+    end
+    w(("<tr><td>%d</td><td class=\"l %s\">%s</td><td class=\"l\">%s</td><td>%s</td><td>%d</td><td>%s</td><td>%s</td>"
+      .. "<td>%s</td><td>%s</td><td class=\"l\">%s</td><td class=\"l\">%s</td><td class=\"l\">%s</td><td>%s</td>"
+      .. "<td>%.0f</td><td class=\"l\">%s</td></tr>"):format(
+      c.rank, c.status, c.status, html_escape(c.hand_shape), fmt(c.prior, "%.1f"), c.group_size,
       fmt(c.upper_body.comfort, "%.2f"), fmt(c.quality.epsilon, "%.4f"), fmt(c.quality.force_closure),
-      c.hold.status == "ok" and (c.hold.gravity_held .. "/6") or "-", c.contacts, total,
-      html_escape(table.concat(c.reasons, "; "))))
+      fmt(c.penetration_mm, "%.2f"), html_escape(M.touch_summary(c.contacts_per_part)),
+      html_escape(present(c.refine) and c.refine.status or "-"), html_escape(present(c.seat) and c.seat.status or "-"),
+      c.hold.status == "ok" and (c.hold.gravity_held .. "/6") or "-", total,
+      html_escape(table.concat(notes, "; "))))
+  end
+  w("</table>")
+  w("<h2>Hand shapes tried</h2><table><tr><th class=\"l\">shape</th><th>prior</th><th>match rank</th>"
+    .. "<th>alignments</th><th>best rank</th><th class=\"l\">outcome</th></tr>")
+  for _, t in ipairs(report.hand_shapes_tried) do
+    w(("<tr><td class=\"l\">%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td class=\"l\">%s</td></tr>"):format(
+      html_escape(t.shape), fmt(t.prior, "%.1f") .. " (" .. html_escape(t.prior_note or "") .. ")", fmt(t.match_rank, "%d"),
+      fmt(t.alignments, "%d"), fmt(t.best_rank, "%d"), html_escape(t.why or t.outcome or "")))
   end
   w("</table>")
   w("<h2>Stage times (ms)</h2><table><tr>")
@@ -956,7 +1405,7 @@ function M.report(ctx, object, plan, opts)
   local times = {}
   for k, v in pairs(plan.times) do times[k] = ms(v) end
   -- the per-candidate stages summed over candidates
-  for _, stage in ipairs { "upper_body", "refine", "close", "quality", "hold" } do
+  for _, stage in ipairs { "upper_body", "refine", "seat", "close", "quality", "hold" } do
     if plan.times[stage] == nil then
       local s = 0
       for _, c in ipairs(plan.candidates) do s = s + (c.times[stage] or 0) end
@@ -977,8 +1426,15 @@ function M.report(ctx, object, plan, opts)
     person = { side = ctx.side, preset = ctx.preset, stature = ctx.stature },
     shape_ranking = plan.match and plan.match.ranking or {},
     aligned = plan.aligned, hand_shape = plan.shape or graspsim.json_null, hand_shapes = plan.shapes or {},
+    -- every hand shape tried, and why it was kept or dropped
+    hand_shapes_tried = plan.tried or {},
+    object_form = object.form and { form = object.form.form, size_mm = round(object.form.size * 1000, 2) } or graspsim.json_null,
+    valid_candidates = plan.valid or 0,
     candidates = cands, times_ms = times,
-    stage_order = { "match", "align", "cluster", "upper_body", "refine", "close", "quality", "hold", "render", "total" },
+    -- contact: the wall time of refine + seat + close (per candidate, in worker processes; those
+    -- three are the candidates' times summed)
+    stage_order = { "match", "align", "cluster", "upper_body", "contact", "refine", "seat", "close", "quality", "hold",
+                    "render", "total" },
   }
 end
 

@@ -7,10 +7,13 @@
 #include <graspsim/planner/alignment.h>
 #include <graspsim/planner/clustering.h>
 #include <graspsim/planner/grasp_database.h>
+#include <graspsim/planner/hand_clearance.h>
+#include <graspsim/planner/palm_seating.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/sampling.h>
 #include <graspsim/planner/shape_matching.h>
 
+#include <cmath>
 #include <future>
 #include <memory>
 #include <random>
@@ -83,6 +86,23 @@ void push_grasp(lua_State* L, const GraspShape& g) {
     lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
   }
   lua_setfield(L, -2, "contacts");
+  lua_createtable(L, 0, 3);
+  lua_pushboolean(L, g.needs.palm);
+  lua_setfield(L, -2, "palm");
+  lua_pushboolean(L, g.needs.thumb);
+  lua_setfield(L, -2, "thumb");
+  set_integer(L, "fingers", g.needs.fingers);
+  lua_setfield(L, -2, "requires");
+  lua_createtable(L, 0, 3);
+  lua_createtable(L, static_cast<int>(g.object.forms.size()), 0);
+  for (size_t i = 0; i < g.object.forms.size(); ++i) {
+    lua_pushstring(L, g.object.forms[i].c_str());
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  lua_setfield(L, -2, "forms");
+  set_number(L, "size_min", g.object.size_min);
+  set_number(L, "size_max", std::min(g.object.size_max, HUGE_VAL));
+  lua_setfield(L, -2, "object");
   push_samples(L, g.samples_H);
   lua_setfield(L, -2, "samples");
   set_integer(L, "features", g.features.size());
@@ -405,6 +425,72 @@ int l_cluster(lua_State* L) {
   });
 }
 
+// obj:clearance(hand, q, X_OH [, {max_gap = 0.01}]) -> per collider of the hand (capsules, then
+// palm prisms) {name, capsule, link (1-based joint index, 0 = palm), finger ("thumb".."little",
+// "palm"), gap (m, < 0 overlap depth; math.huge beyond max_gap), p (collider point of the
+// smallest gap, object frame)}: hand_clearance.h
+int m_obj_clearance(lua_State* L) {
+  return guarded(L, [&] {
+    const LuaObject& o = obj_check(L, 1);
+    const HandModel& hand = check_hand(L, 2);
+    const Eigen::VectorXd q = check_vector(L, 3, hand.num_joints());
+    const Eigen::Isometry3d X_OH = check_transform(L, 4);
+    check_options(L, 5, {"max_gap"});
+    HandClearanceOptions co;
+    co.max_gap = opt_number(L, 5, "max_gap", co.max_gap);
+    KinematicState st;
+    forward_kinematics(hand.tree, q, &st);
+    const std::vector<ColliderClearance> cs = hand_clearances(hand, st, *o.distance, X_OH, co);
+    lua_createtable(L, static_cast<int>(cs.size()), 0);
+    for (size_t i = 0; i < cs.size(); ++i) {
+      const ColliderClearance& c = cs[i];
+      lua_createtable(L, 0, 6);
+      set_string(L, "name", c.name);
+      lua_pushboolean(L, c.capsule);
+      lua_setfield(L, -2, "capsule");
+      set_integer(L, "link", c.link + 1);
+      set_string(L, "finger", c.finger < 0 ? "palm" : finger_name(static_cast<Finger>(c.finger)));
+      set_number(L, "gap", std::isfinite(c.gap) ? c.gap : HUGE_VAL);
+      push_vec3(L, c.p_O);
+      lua_setfield(L, -2, "p");
+      lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+    }
+    return 1;
+  });
+}
+
+// obj:seat_palm(hand, q, X_OH, palm_needed [, {touch_tolerance, max_backoff, max_approach,
+// resolution}]) -> {status, X_OH, offset, gap_before, gap, evaluations}: palm_seating.h
+// (gaps beyond 10 mm are math.huge)
+int m_obj_seat_palm(lua_State* L) {
+  return guarded(L, [&] {
+    const LuaObject& o = obj_check(L, 1);
+    const HandModel& hand = check_hand(L, 2);
+    const Eigen::VectorXd q = check_vector(L, 3, hand.num_joints());
+    const Eigen::Isometry3d X_OH = check_transform(L, 4);
+    if (!lua_isboolean(L, 5)) throw ArgError(5, "palm_needed must be true or false");
+    const bool needed = lua_toboolean(L, 5) != 0;
+    check_options(L, 6, {"touch_tolerance", "max_backoff", "max_approach", "resolution"});
+    PalmSeatOptions so;
+    so.touch_tolerance = opt_number(L, 6, "touch_tolerance", so.touch_tolerance);
+    so.max_backoff = opt_number(L, 6, "max_backoff", so.max_backoff);
+    so.max_approach = opt_number(L, 6, "max_approach", so.max_approach);
+    so.resolution = opt_number(L, 6, "resolution", so.resolution);
+    KinematicState st;
+    forward_kinematics(hand.tree, q, &st);
+    const PalmSeatResult r = seat_palm(hand, st, *o.distance, X_OH, needed, so);
+    lua_createtable(L, 0, 6);
+    set_string(L, "status", palm_seat_status_name(r.status));
+    push_transform(L, r.X_OH);
+    lua_setfield(L, -2, "X_OH");
+    set_number(L, "offset", r.offset);
+    set_number(L, "gap_before", std::isfinite(r.gap_before) ? r.gap_before : HUGE_VAL);
+    set_number(L, "gap", std::isfinite(r.gap) ? r.gap : HUGE_VAL);
+    set_integer(L, "evaluations", r.evaluations);
+    return 1;
+  });
+}
+
 int m_db_tostring(lua_State* L) {
   return guarded(L, [&] {
     const LuaDatabase& d = db_check(L, 1);
@@ -427,6 +513,7 @@ const luaL_Reg kDatabaseMethods[] = {{"names", m_db_names}, {"grasp", m_db_grasp
                                      {"add", m_db_add},     {"__len", m_db_len},   {"__tostring", m_db_tostring},
                                      {nullptr, nullptr}};
 const luaL_Reg kObjectMethods[] = {{"samples", m_obj_samples}, {"distance", m_obj_distance},
+                                   {"clearance", m_obj_clearance},       {"seat_palm", m_obj_seat_palm},
                                    {"__tostring", m_obj_tostring}, {nullptr, nullptr}};
 
 }  // namespace

@@ -117,7 +117,10 @@ int moving_finger(const HandModel& hand, const std::array<FingerChain, kNumFinge
   return -1;
 }
 
-HandBody hand_body(const HandModel& hand, const KinematicState& state) {
+// palm_prisms: add the palm prisms' palmar faces (below); left out for open meshes, whose
+// distance grid cannot bound a signed distance, so that every one of those points would need
+// an exact query in every pose tested (6.8 s instead of 0.3 s for the open bullet_mug)
+HandBody hand_body(const HandModel& hand, const KinematicState& state, bool palm_prisms = true) {
   const auto chains = finger_flexion_chains(hand);
   struct Segment {
     Vector3d a, b;
@@ -155,6 +158,36 @@ HandBody hand_body(const HandModel& hand, const KinematicState& state) {
       members.emplace_back();
     }
     members[best].push_back(bp);
+  }
+  // the palm prisms: points on their palmar faces every 6 mm (radius 0: the collider's own
+  // surface), one group per prism, so that a pose whose palm slab sits in the object is seen
+  // (the sensor spheres only round the palm off). The palmar face is the prism's first outline
+  // (hand_model.h: the first half of the points)
+  for (const HandConvex& c : palm_prisms ? hand.convexes : std::vector<HandConvex>{}) {
+    const Eigen::Isometry3d X = c.link < 0 ? Eigen::Isometry3d::Identity() : state.X_BL[static_cast<size_t>(c.link)];
+    const int half = static_cast<int>(c.points_L.size() / 2);
+    std::vector<BodyPoint> pts;
+    for (const Eigen::Vector3i& t : c.triangles) {
+      if (t[0] >= half || t[1] >= half || t[2] >= half) continue;
+      const Vector3d a = c.points_L[static_cast<size_t>(t[0])], b = c.points_L[static_cast<size_t>(t[1])],
+                     d = c.points_L[static_cast<size_t>(t[2])];
+      const int n1 = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.006)));
+      const int n2 = std::max(1, static_cast<int>(std::ceil((d - a).norm() / 0.006)));
+      for (int i = 0; i <= n1; ++i) {
+        for (int j = 0; i * n2 + j * n1 <= n1 * n2; ++j) {
+          const Vector3d p_L = a + (b - a) * (static_cast<double>(i) / n1) + (d - a) * (static_cast<double>(j) / n2);
+          pts.push_back({X * p_L, 0.0, c.link, p_L});
+        }
+      }
+    }
+    if (pts.empty()) continue;
+    Vector3d lo = pts.front().p_H, hi = lo;
+    for (const BodyPoint& b : pts) {
+      lo = lo.cwiseMin(b.p_H);
+      hi = hi.cwiseMax(b.p_H);
+    }
+    segs.push_back({0.5 * (lo + hi), 0.5 * (lo + hi), c.link});
+    members.push_back(std::move(pts));
   }
   HandBody body;
   for (size_t k = 0; k < segs.size(); ++k) {
@@ -534,7 +567,7 @@ Eigen::Isometry3d fit_rigid(const std::vector<Vector3d>& from, const std::vector
 
 double hand_penetration(const HandModel& hand, const KinematicState& state, const MeshDistance& object,
                         const Eigen::Isometry3d& X_OH, double stop_above) {
-  return body_depth(object, hand_body(hand, state).points, X_OH, stop_above);
+  return body_depth(object, hand_body(hand, state, object.closed()).points, X_OH, stop_above);
 }
 
 WristPose wrist_pose(const Eigen::Isometry3d& X_OH) {
@@ -579,7 +612,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
   PointTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(12));
   KinematicState state;
   forward_kinematics(hand.tree, grasp.q, &state);
-  const HandBody body = hand_body(hand, state);
+  const HandBody body = hand_body(hand, state, mesh.closed());
   // for opening fingers that press (open_pressing_fingers): the chains, the contact samples'
   // links, and the samples' positions of the shape
   const auto chains = finger_flexion_chains(hand);

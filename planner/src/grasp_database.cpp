@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -84,6 +85,55 @@ GraspShape parse_entry(const std::string& path, const json& e, int index, const 
     if (!c.is_string()) throw InputError(named + ": contact names must be strings, got " + c.dump());
     g.contact_samples.push_back(c.get<std::string>());
   }
+  // the requirement: given, or derived from the named samples
+  std::array<bool, kNumFingers> named_finger{};
+  bool named_palm = false;
+  for (const std::string& c : g.contact_samples) {
+    if (c.rfind("palm", 0) == 0 || c == "thenar") named_palm = true;
+    for (int f = 0; f < kNumFingers; ++f)
+      if (c.rfind(finger_name(static_cast<Finger>(f)), 0) == 0) named_finger[static_cast<size_t>(f)] = true;
+  }
+  int fingers_named = 0;
+  for (int f = 1; f < kNumFingers; ++f) fingers_named += named_finger[static_cast<size_t>(f)] ? 1 : 0;
+  g.needs.palm = named_palm && g.kind == "power";
+  g.needs.thumb = named_finger[0];
+  g.needs.fingers = std::min(2, fingers_named);
+  if (auto it = e.find("requires"); it != e.end()) {
+    if (!it->is_object()) throw InputError(named + ": \"requires\" must be an object, got " + it->dump());
+    for (const auto& [k, v] : it->items()) {
+      if (k == "palm" || k == "thumb") {
+        if (!v.is_boolean()) throw InputError(named + ": requires." + k + " must be true or false, got " + v.dump());
+        (k == "palm" ? g.needs.palm : g.needs.thumb) = v.get<bool>();
+      } else if (k == "fingers") {
+        if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() > 4)
+          throw InputError(named + ": requires.fingers must be an integer 0..4, got " + v.dump());
+        g.needs.fingers = v.get<int>();
+      } else {
+        throw InputError(named + ": unknown key requires." + k + " (palm, thumb, fingers)");
+      }
+    }
+  }
+  if (auto it = e.find("for"); it != e.end()) {
+    if (!it->is_object()) throw InputError(named + ": \"for\" must be an object, got " + it->dump());
+    for (const auto& [k, v] : it->items()) {
+      if (k == "forms") {
+        if (!v.is_array()) throw InputError(named + ": for.forms must be an array, got " + v.dump());
+        for (const json& f : v) {
+          if (!f.is_string() || (f != "prismatic" && f != "sphere" && f != "disk" && f != "thin"))
+            throw InputError(named + ": for.forms: " + f.dump() + " is not prismatic, sphere, disk or thin");
+          g.object.forms.push_back(f.get<std::string>());
+        }
+      } else if (k == "size_mm") {
+        if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() || !(v[0].get<double>() >= 0.0) ||
+            !(v[1].get<double>() > v[0].get<double>()))
+          throw InputError(named + ": for.size_mm must be [min, max] with 0 <= min < max, got " + v.dump());
+        g.object.size_min = v[0].get<double>() * 1e-3;
+        g.object.size_max = v[1].get<double>() * 1e-3;
+      } else {
+        throw InputError(named + ": unknown key for." + k + " (forms, size_mm)");
+      }
+    }
+  }
   return g;
 }
 
@@ -115,7 +165,15 @@ std::string serialise(const std::vector<GraspShape>& grasps) {
     for (size_t i = 0; i < g.contact_samples.size(); ++i) {
       o << (i ? ", " : "") << json(g.contact_samples[i]).dump();
     }
-    o << "]}" << (k + 1 < grasps.size() ? "," : "") << "\n";
+    o << "],\n     \"requires\": {\"palm\": " << (g.needs.palm ? "true" : "false")
+      << ", \"thumb\": " << (g.needs.thumb ? "true" : "false") << ", \"fingers\": " << g.needs.fingers << "}";
+    if (!g.object.forms.empty() || g.object.size_min > 0.0 || g.object.size_max < 1e300) {
+      o << ",\n     \"for\": {\"forms\": [";
+      for (size_t i = 0; i < g.object.forms.size(); ++i) o << (i ? ", " : "") << json(g.object.forms[i]).dump();
+      o << "], \"size_mm\": [" << format_number(g.object.size_min * 1e3) << ", "
+        << format_number(std::min(g.object.size_max, 1e6) * 1e3) << "]}";
+    }
+    o << "}" << (k + 1 < grasps.size() ? "," : "") << "\n";
   }
   o << "  ]\n}\n";
   return o.str();

@@ -832,6 +832,7 @@ MeshDistance::MeshDistance(MeshDistance&&) noexcept = default;
 MeshDistance& MeshDistance::operator=(MeshDistance&&) noexcept = default;
 
 bool MeshDistance::closed() const { return impl_->is_closed; }
+const std::vector<Vector3d>& MeshDistance::vertices() const { return impl_->vertices; }
 
 double MeshDistance::distance(const Eigen::Vector3d& p, double upper_bound) const {
   double best2 = 0.0;

@@ -74,8 +74,8 @@ assert(q0.status == "degenerate" and q0.epsilon == 0, "empty contacts")
 raises(function() pipeline.hold(ctx, handle, cand, { tests = "some" }) end, "tests must be full, gravity or none")
 local h = pipeline.hold(ctx, open, cand)
 assert(h.status == "skipped" and h.reason:find("open"), "hold of an open mesh")
--- pooling hand shapes: a second aligning shape is tried only while the poses found are fewer
--- than k x pool, and never beyond aligning_shapes; every candidate comes from a pooled shape
+-- pooling hand shapes: the candidates of up to aligning_shapes shapes that align are carried;
+-- every candidate comes from a pooled shape
 local function shapes_of(opts)
   local pl = pipeline.plan(ctx, handle, opts)
   assert(pl.status == "ok", "plan on the handle: " .. tostring(pl.message))
@@ -85,9 +85,7 @@ local function shapes_of(opts)
   return pl.shapes
 end
 assert(#shapes_of{ hold = "none", refine = false, aligning_shapes = 1 } == 1, "aligning_shapes = 1 pooled more")
-assert(#shapes_of{ hold = "none", refine = false, k = 1, pool = 1 } == 1, "one pose wanted, yet a second shape was pooled")
--- (512 poses wanted: more than one shape's alignments can give, max_alignments being 500)
-assert(#shapes_of{ hold = "none", refine = false, k = 32, pool = 16 } == 2, "512 poses wanted, yet no second shape was pooled")
+assert(#shapes_of{ hold = "none", refine = false, aligning_shapes = 2 } == 2, "aligning_shapes = 2: not two shapes")
 print("pipeline api ok")
 LUA
 "$exe" run "$out/api.lua" || { echo "FAIL: pipeline api" >&2; exit 1; }

@@ -8,7 +8,7 @@ rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$exe" plan --out "$out/plan" --k 2 --hold gravity --hold-top 1 --size 200 >"$out/stdout" 2>"$out/stderr"
+"$exe" plan --out "$out/plan" --k 2 --hold gravity --size 200 >"$out/stdout" 2>"$out/stderr"
 rc=$?
 [ "$rc" -eq 0 ] || fail "plan: exit $rc; stderr: $(cat "$out/stderr")"
 grep -q "^rank status" "$out/stdout" || fail "no summary table: $(cat "$out/stdout")"
@@ -33,7 +33,18 @@ assert(type(c.hand_joints.thumb_cmc_flexion or next(c.hand_joints)) ~= "nil", "h
 assert(c.upper_body.status == "solved", "upper body " .. tostring(c.upper_body.status))
 assert(type(c.quality.epsilon) == "number", "epsilon")
 assert(c.hold.status == "ok" and type(c.hold.gravity_held) == "number", "hold figures")
-for _, k in ipairs { "match", "align", "cluster", "upper_body", "close", "quality", "hold", "render", "total" } do
+-- ok means valid: force closure, no collider deeper than 1 mm, every gravity direction held
+assert(c.status == "ok" or c.status == "awkward", "candidate 1 is " .. tostring(c.status))
+assert(c.valid == true and #c.reasons == 0, "candidate 1 is not valid: " .. table.concat(c.reasons, "; "))
+assert(c.quality.force_closure == true and c.penetration_mm <= 1.0 and c.hold.gravity_held == 6, "validity figures")
+assert(c.quality.mu == c.hold.friction, ("two frictions: quality %s, hold %s"):format(c.quality.mu, c.hold.friction))
+assert(type(c.contacts_per_part) == "table" and c.contacts_per_part.palm >= 1, "contacts per part")
+assert(#r.hand_shapes_tried >= 1 and r.hand_shapes_tried[1].why, "the shapes tried")
+-- every candidate that is not ok says why
+for _, x in ipairs(r.candidates) do
+  assert((x.status == "ok" or x.status == "awkward") == (#x.reasons == 0), "candidate " .. x.rank .. ": status and reasons disagree")
+end
+for _, k in ipairs { "match", "align", "cluster", "upper_body", "contact", "close", "quality", "hold", "render", "total" } do
   assert(type(r.times_ms[k]) == "number", "stage time " .. k)
 end
 print("report ok")
@@ -42,7 +53,7 @@ LUA
 grep -q '<img src="candidate_1.png"' "$out/plan/report.html" || fail "report.html does not show the images"
 
 # determinism: the same run again gives the same candidates and numbers (times aside)
-"$exe" plan --out "$out/plan2" --k 2 --hold gravity --hold-top 1 --size 200 --quiet >"$out/stdout2" 2>&1 || fail "second run"
+"$exe" plan --out "$out/plan2" --k 2 --hold gravity --size 200 --quiet >"$out/stdout2" 2>&1 || fail "second run"
 cut -c1-70 "$out/stdout" | grep -E '^[0-9]' >"$out/a.txt"
 cut -c1-70 "$out/stdout2" | grep -E '^[0-9]' >"$out/b.txt"
 cmp -s "$out/a.txt" "$out/b.txt" || fail "two runs differ: $(diff "$out/a.txt" "$out/b.txt")"

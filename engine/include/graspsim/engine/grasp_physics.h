@@ -53,7 +53,8 @@ std::vector<std::vector<Eigen::Vector3d>> object_convex_pieces(const TriangleMes
 // closing the hand (item 2)
 
 struct CloseOptions {
-  std::array<bool, kNumFingers> fingers{true, true, true, true, true};  // which fingers close
+  // which fingers close; every finger, closing or not, is first opened out of an overlap
+  std::array<bool, kNumFingers> fingers{true, true, true, true, true};
   ClosingCoupling coupling;
   double max_step_deg = 4.0;       // largest step of the closing parameter, deg (> 0)
   double touch_tolerance = 0.0008;  // m: a link touches when its gap is below this (> 0)

@@ -12,9 +12,10 @@
 //     all contact samples against their closest surface points (two iterations); transforms
 //     and refined poses that fall in a cell already tested (3 mm, ~6 deg) are skipped;
 //  4. acceptance: every transformed contact sample within distance_threshold of the object
-//     surface (exact point-to-mesh distance, MeshDistance), and no finger capsule or sensor
-//     sphere pressed into the object deeper than max_penetration (the thesis's future-work
-//     item: the hand must not end up inside the object).
+//     surface (exact point-to-mesh distance, MeshDistance), and no finger capsule, sensor
+//     sphere or (closed meshes) palm prism face pressed into the object deeper than
+//     max_penetration (the thesis's future-work item: the hand must not end up inside the
+//     object; the plan's seating then removes what remains, palm_seating.h).
 //
 // Speed: the tests of steps 3-4 go through the object's distance grid (MeshDistance::
 // distance_bounds and friends, built once per mesh): rigorous O(1) bounds decide most of them
@@ -115,9 +116,10 @@ Eigen::Isometry3d triangle_transform(const Eigen::Vector3d& a1, const Eigen::Vec
 Eigen::Isometry3d fit_rigid(const std::vector<Eigen::Vector3d>& from,
                             const std::vector<Eigen::Vector3d>& to);
 
-// the deepest press of the hand's capsules (axis points) and sensor spheres into the object
-// for posture q at X_OH (m, 0 when nothing touches). closed meshes use the inside test, open
-// ones the side of the closest surface (pseudo-normal). early exit once above `stop_above`.
+// the deepest press of the hand's capsules (axis points), sensor spheres and, on closed
+// meshes, the palm prisms' palmar faces (points every 6 mm) into the object for posture q at
+// X_OH (m, 0 when nothing touches). closed meshes use the inside test, open ones the side of
+// the closest surface (pseudo-normal). early exit once above `stop_above`.
 double hand_penetration(const HandModel& hand, const KinematicState& state,
                         const MeshDistance& object, const Eigen::Isometry3d& X_OH,
                         double stop_above = 1e300);

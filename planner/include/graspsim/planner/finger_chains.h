@@ -15,9 +15,13 @@ namespace gs {
 // these ratios (per unit of the finger's closing parameter). from the joint ranges and the
 // measured DIP ~ 2/3 PIP coupling (REFERENCE.md s2): MCP 1, PIP 1.25 (100/80 deg ranges),
 // DIP 0.83 (2/3 of PIP); thumb CMC flexion 0.5, MCP 1, IP 1.2 (80/55 deg ranges, slowed).
+// A finger's DIP stops once it is max_dip_over_pip times its PIP flexion: a person's DIP follows
+// the PIP (the deep flexor crosses both; DIP/PIP 0.3-1.1 in flexed fingers, REFERENCE.md s8),
+// so a finger whose middle phalanx touches first does not go on curling only its tip.
 struct ClosingCoupling {
   double finger_mcp = 1.0, finger_pip = 1.25, finger_dip = 0.83;
   double thumb_cmc = 0.5, thumb_mcp = 1.0, thumb_ip = 1.2;
+  double max_dip_over_pip = 1.1;
 };
 
 // a finger's flexion joints (model joint indices, in chain order) with their ratios

@@ -20,6 +20,25 @@
 
 namespace gs {
 
+// what a grasp of this shape needs to be a grasp: the parts of the hand that must touch the
+// object (a plan's validity check). Missing in the file: the palm when a power shape names palm
+// samples, the thumb when the shape names thumb samples, and min(2, the named fingers) fingers
+struct GraspRequirement {
+  bool palm = false;
+  bool thumb = true;
+  int fingers = 1;  // index..little fingers touching, >= 0
+};
+
+// the objects a shape is for (Cutkosky 1989: size and form choose the grasp), the human prior of
+// a plan's ranking. forms: any of "prismatic" (long: bars, handles, bottles), "sphere" (about
+// equal extents), "disk" (flat and round or square), "thin" (a plate or card, thinner than
+// about 8 mm); empty = any. size: the object's grasped dimension (m; plan docs say which)
+struct GraspObjectPrior {
+  std::vector<std::string> forms;
+  double size_min = 0.0;
+  double size_max = 1e300;
+};
+
 struct GraspShape {
   // stored in the file
   std::string name;         // unique, e.g. "large_diameter"
@@ -29,6 +48,8 @@ struct GraspShape {
   std::string description;  // free text (the object it was made for)
   Eigen::VectorXd q;        // joint angles, rad (deg in the file), within the joint limits
   std::vector<std::string> contact_samples;  // names of HandModel::samples touching the object
+  GraspRequirement needs;    // "requires" in the file
+  GraspObjectPrior object;    // "for" in the file (size in mm there)
 
   // computed at load for the hand model
   std::vector<int> sample_ids;              // indices into HandModel::samples
