@@ -1,4 +1,6 @@
 #include <graspsim/engine/grasp_physics.h>
+
+#include <graspsim/planner/hand_clearance.h>
 #include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/kinematics.h>
@@ -549,6 +551,9 @@ void phys_check_options(const HoldOptions& o) {
   nonneg(o.object_friction, "object_friction");
   nonneg(o.hand_friction, "hand_friction");
   nonneg(o.squeeze_force, "squeeze_force");
+  if (!std::isfinite(o.thumb_squeeze_force))
+    throw InputError("hold option thumb_squeeze_force must be finite (< 0: squeeze_force), got " +
+                     std::to_string(o.thumb_squeeze_force));
   nonneg(o.hold_force, "hold_force");
   nonneg(o.preload_deg, "preload_deg");
   nonneg(o.contact_stiffness, "contact_stiffness");
@@ -876,9 +881,36 @@ void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& run
 
 }  // namespace
 
+// the contacts of the hand at posture q with the object from the exact geometry: every capsule
+// whose clearance (planner/hand_clearance.h) is at most max_gap touches at the surface point
+// closest to its nearest axis point, the normal pointing into the object
+std::vector<WorldContact> phys_exact_contacts(const HandModel& model, const Eigen::Isometry3d& X_WH,
+                                              const Eigen::VectorXd& q, const TriangleMesh& object,
+                                              const Eigen::Isometry3d& X_WO, double max_gap) {
+  const std::shared_ptr<const MeshDistance> dist = shared_mesh_distance(object);
+  KinematicState st;
+  forward_kinematics(model.tree, q, &st);
+  const Eigen::Isometry3d X_OH = X_WO.inverse() * X_WH;
+  HandClearanceOptions co;
+  co.convexes = false;
+  std::vector<WorldContact> out;
+  for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH, co)) {
+    if (!(c.gap <= max_gap)) continue;
+    const MeshDistanceResult r = dist->closest_point(c.p_O);
+    WorldContact w;
+    w.p_W = X_WO * r.closest;
+    w.n_W = -(X_WO.linear() * r.normal);
+    w.penetration = -c.gap;
+    w.link = c.link;
+    w.link_name = model.tree.joints[static_cast<size_t>(c.link)].name + " " + model.labels[static_cast<size_t>(c.link)];
+    out.push_back(w);
+  }
+  return out;
+}
+
 HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,
                      const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
-                     const std::vector<WorldContact>& contacts_closed, const HoldOptions& options) {
+                     const std::vector<WorldContact>& contacts_given, const HoldOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   phys_check_options(options);
   const int n = model.num_joints();
@@ -887,6 +919,10 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
                      std::to_string(n));
   HoldResult res;
   res.q_closed = q_closed;
+  // the squeeze presses the touching links: the given contacts, else those of the exact
+  // geometry at the closed posture (touching: clearance within 1 mm)
+  const std::vector<WorldContact> contacts_closed =
+      contacts_given.empty() ? phys_exact_contacts(model, X_WH, q_closed, object, X_WO, 0.001) : contacts_given;
   const MeshProperties mp = *shared_mesh_properties(object);
   if (!mp.closed && options.mass <= 0.0)
     throw InputError("object mesh '" + object.name + "' is open (" + std::to_string(mp.boundary_edges) +
@@ -927,11 +963,18 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     const double lever = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
     torque[j] = std::max(options.min_joint_torque, options.hold_force * lever);
   }
-  const double depth = options.contact_stiffness > 0.0 ? options.squeeze_force / options.contact_stiffness : 0.0;
-  if (depth > 0.0) {
+  auto preload_depth = [&](int f) {
+    const double force = f == static_cast<int>(Finger::kThumb) && options.thumb_squeeze_force >= 0.0
+                             ? options.thumb_squeeze_force
+                             : options.squeeze_force;
+    return options.contact_stiffness > 0.0 ? force / options.contact_stiffness : 0.0;
+  };
+  {
     const auto chains = phys_chains(model, ClosingCoupling{});
     const Eigen::Isometry3d X_HW = X_WH.inverse();
     for (int f = 0; f < kNumFingers; ++f) {
+      const double depth = preload_depth(f);
+      if (!(depth > 0.0)) continue;
       const FingerChain& ch = chains[f];
       // largest speed (m per unit of the closing parameter) of a contact into the object
       double v_max = 0.0;

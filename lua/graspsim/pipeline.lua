@@ -518,30 +518,17 @@ function M.quality(ctx, object, cand, contacts, opts)
   return cand.quality
 end
 
--- the person's maximum grip (N, Jamar dynamometer, right hand, ages 20-24, Mathiowetz et al.
--- 1985: men 121.0 lb, women 70.4 lb; REFERENCE.md s8), by the hand preset's sex
-M.max_grip = { male = 538.0, female = 313.0 }
-
 M.hold_defaults = {
   tests = "gravity",   -- "full" (6 gravity + 12 ramps + weakest), "gravity" (6 directions), "none"
-  -- the grip: the total normal force the fingers' flexion muscles press with, N, or false for
-  -- the person's holding grip: grip_safety x the weight over the friction (the least total
-  -- normal force two opposed contacts need to carry the weight, with people's safety margin
-  -- over the slip force), at least grip_min, at most max_grip_fraction of the person's maximum
-  -- grip (M.max_grip; people hold light objects well below 30% of it, REFERENCE.md s8). It is
-  -- shared out over the touching digits; each presses its share into the compliant skin
-  -- (docs/physics.md, the squeeze)
-  grip = false,
-  grip_safety = 2.0, grip_min = 8.0, max_grip_fraction = 0.3,
+  -- an active squeeze: the total normal force (N) the fingers press with beyond what holding the
+  -- closed posture takes; the thumb presses with half of it, the touching fingers share the
+  -- other half, each as a position preload into the compliant skin (docs/physics.md). 0: none,
+  -- the grip is the flexion motors' reaction (each joint holds its posture with up to 10 N at
+  -- the fingertip) to the load. 0 by default: on bench/validity.lua a squeeze makes fewer grasps
+  -- hold (2 N per digit: 11 of 32 objects valid, none: 14), Bullet's contacts throw the
+  -- squeezed pinches out (docs/physics.md, "Why the squeeze failed")
+  grip = 0,
 }
-
--- the grip (N) for an object of mass m (kg) at friction mu. -> grip, the cap (N)
-function M.holding_grip(ctx, m, mu, opts)
-  local o = options(opts, M.hold_defaults, "pipeline.holding_grip")
-  local cap = o.max_grip_fraction * (M.max_grip[ctx.preset:match("^female") and "female" or "male"])
-  if o.grip then return o.grip, cap end
-  return math.min(cap, math.max(o.grip_min, o.grip_safety * m * 9.81 / math.max(mu, 1e-3))), cap
-end
 
 local function hold_summary(h, seconds)
   local gravity = {}
@@ -568,16 +555,21 @@ function M.hold(ctx, object, cand, opts)
       error(("pipeline.hold: tests must be full, gravity or none, got '%s'"):format(tostring(o.tests)), 2)
     end
     local full = o.tests == "full"
-    local mass = object.mass or object.density * object.info.volume
-    local grip = M.holding_grip(ctx, mass, object.friction, o)
-    -- the touching digits share the grip
-    local digits = 0
-    for _, f in ipairs(M.fingers) do
-      if cand.closed and cand.closed.finger_touches[f] then digits = digits + 1 end
+    local grip = o.grip
+    if type(grip) ~= "number" or grip < 0 or grip ~= grip then
+      error(("pipeline.hold: grip must be a number >= 0 (N), got %s"):format(tostring(grip)), 2)
     end
+    -- the thumb opposes the fingers: it presses with half the grip, the touching fingers share
+    -- the other half (without the thumb, the fingers share it all)
+    local fingers = 0
+    local touch = cand.closed and cand.closed.finger_touches or {}
+    for _, f in ipairs { "index", "middle", "ring", "little" } do
+      if touch[f] then fingers = fingers + 1 end
+    end
+    local thumb = touch.thumb and 0.5 * grip or 0
     local h = graspsim.physics.hold(ctx.hand, object.mesh, cand.q, {
       pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction, hand_friction = 1.0,
-      squeeze_force = grip / math.max(digits, 1),
+      squeeze_force = (grip - thumb) / math.max(fingers, 1), thumb_squeeze_force = thumb,
       gravity_tests = true, force_ramps = full, torque_ramps = full, weakest_direction = full })
     cand.hold = hold_summary(h, clock() - t0)
     cand.hold.grip_effort = grip
@@ -754,11 +746,12 @@ function M.render(ctx, object, cand, path, opts)
   local ok, err = world:render(body_png, {
     eye = la.add(target, view, -2.5 * ctx.stature / 1.75), target = target, width = o.width, height = o.height })
   if ok and (o.closeup or o.hand_path) then
-    -- the back of the hand (hand z is dorsal) from the thumb side (hand y is radial for the
-    -- right hand, ulnar for the left), 45 cm from the middle of the palm and fingers
-    -- and from beyond the fingertips (hand x is distal), so that the forearm points away
-    local hview = la.unit(la.add(la.add(la.scale(la.axis(cand.X_WH, 3), -1), la.axis(cand.X_WH, 2), -0.6 * side),
-      la.axis(cand.X_WH, 1), -0.7))
+    -- from the thumb side (hand y is radial for the right hand, ulnar for the left) and a
+    -- little from the palm (hand z is dorsal) and beyond the fingertips (hand x is distal), 45
+    -- cm from the middle of the palm and fingers: the thumb, the fingertips and the object
+    -- between them show, with the contacts in profile
+    local hview = la.unit(la.add(la.add(la.scale(la.axis(cand.X_WH, 2), -side), la.axis(cand.X_WH, 3), 0.6),
+      la.axis(cand.X_WH, 1), -0.3))
     -- nothing nearer than 30 cm is drawn: the hand reaches 10-15 cm towards the eye, and a
     -- torso between the eye and the hand (a hand held in front of the belly) is cut away
     -- instead of filling the picture

@@ -143,7 +143,7 @@ std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
 
 #define PHYS_CLOSE_KEYS "pose", "object_pose", "posture", "fingers", "max_step_deg", "touch_tolerance"
 #define PHYS_HOLD_KEYS                                                                                        \
-  "density", "mass", "friction", "hand_friction", "squeeze_force", "hold_force", "preload_deg", "settle_time", "gravity_time", \
+  "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "settle_time", "gravity_time", \
       "ramp_time", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
       "force_ramps", "torque_ramps", "weakest_direction", "decompose", "time_step", "solver_iterations",      \
       "contact_stiffness", "contact_damping", "torsional_friction", "rolling_friction", "hand_density",          \
@@ -165,6 +165,7 @@ HoldOptions phys_hold_options(lua_State* L, int arg) {
   o.object_friction = opt_number(L, arg, "friction", o.object_friction);
   o.hand_friction = opt_number(L, arg, "hand_friction", o.hand_friction);
   o.squeeze_force = opt_number(L, arg, "squeeze_force", o.squeeze_force);
+  o.thumb_squeeze_force = opt_number(L, arg, "thumb_squeeze_force", o.thumb_squeeze_force);
   o.hold_force = opt_number(L, arg, "hold_force", o.hold_force);
   o.preload_deg = opt_number(L, arg, "preload_deg", o.preload_deg);
   o.settle_time = opt_number(L, arg, "settle_time", o.settle_time);

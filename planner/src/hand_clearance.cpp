@@ -74,9 +74,10 @@ double segment_min(const MeshDistance& object, const Vector3d& a, const Vector3d
   return best_d;
 }
 
-// a convex prism's gap: its surface grid's smallest signed distance, and the deepest mesh
-// vertex inside it (distance to its nearest face plane)
-double convex_gap(const MeshDistance& object, const std::vector<Vector3d>& vertices_O, const std::vector<Vector3d>& pts,
+// a convex prism's gap: its surface grid's smallest signed distance, and the deepest point of
+// the mesh inside it (distance to its nearest face plane)
+double convex_gap(const MeshDistance& object, const std::vector<Vector3d>& vertices_O,
+                  const std::vector<Eigen::Vector3i>& triangles_O, const std::vector<Vector3d>& pts,
                   const std::vector<Eigen::Vector3i>& tris, double step, double far, Vector3d* at) {
   double best = std::numeric_limits<double>::infinity();
   auto test = [&](const Vector3d& p) {
@@ -105,15 +106,51 @@ double convex_gap(const MeshDistance& object, const std::vector<Vector3d>& verti
     const Vector3d nrm = e1.cross(e2);
     if (nrm.norm() > 1e-15) planes.emplace_back(nrm.normalized(), nrm.normalized().dot(a));
   }
+  // the mesh's triangles clipped to the prism (Sutherland-Hodgman against every face plane):
+  // the corners of the clipped polygons lie inside it, and the deepest of them gives the depth
   Eigen::AlignedBox3d box;
   for (const Vector3d& p : pts) box.extend(p);
-  for (const Vector3d& v : vertices_O) {
-    if (!box.contains(v)) continue;
-    double depth = std::numeric_limits<double>::infinity();
-    for (const auto& [n, d] : planes) depth = std::min(depth, d - n.dot(v));
-    if (depth > 0.0 && -depth < best) {
-      best = -depth;
-      *at = v;
+  std::vector<Vector3d> poly, next;
+  for (const Eigen::Vector3i& t : triangles_O) {
+    const Vector3d &a = vertices_O[static_cast<size_t>(t[0])], &b = vertices_O[static_cast<size_t>(t[1])],
+                   &c = vertices_O[static_cast<size_t>(t[2])];
+    Eigen::AlignedBox3d tb(a);
+    tb.extend(b);
+    tb.extend(c);
+    if (!tb.intersects(box)) continue;
+    poly.assign({a, b, c});
+    for (const auto& [n, d] : planes) {
+      next.clear();
+      for (size_t i = 0; i < poly.size() && !poly.empty(); ++i) {
+        const Vector3d& p = poly[i];
+        const Vector3d& q = poly[(i + 1) % poly.size()];
+        const double sp = n.dot(p) - d, sq = n.dot(q) - d;
+        if (sp <= 0.0) next.push_back(p);
+        if ((sp < 0.0 && sq > 0.0) || (sp > 0.0 && sq < 0.0)) next.push_back(p + (q - p) * (sp / (sp - sq)));
+      }
+      poly.swap(next);
+      if (poly.empty()) break;
+    }
+    // the depth (distance to the nearest face) is concave over the polygon: its corners, its
+    // centroid and the points halfway from the centroid to the corners and the edge middles
+    if (poly.empty()) continue;
+    Vector3d centroid = Vector3d::Zero();
+    for (const Vector3d& v : poly) centroid += v;
+    centroid /= static_cast<double>(poly.size());
+    auto probe = [&](const Vector3d& v) {
+      double depth = std::numeric_limits<double>::infinity();
+      for (const auto& [n, d] : planes) depth = std::min(depth, d - n.dot(v));
+      if (depth > 0.0 && -depth < best) {
+        best = -depth;
+        *at = v;
+      }
+    };
+    probe(centroid);
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Vector3d mid = 0.5 * (poly[i] + poly[(i + 1) % poly.size()]);
+      probe(poly[i]);
+      probe(0.5 * (poly[i] + centroid));
+      probe(0.5 * (mid + centroid));
     }
   }
   return best;
@@ -150,6 +187,7 @@ std::vector<ColliderClearance> hand_clearances(const HandModel& hand, const Kine
     out.push_back(cc);
   }
   const std::vector<Vector3d>& vertices = object.vertices();
+  const std::vector<Eigen::Vector3i>& triangles = object.triangles();
   for (const HandConvex& c : hand.convexes) {
     if (!options.convexes) break;
     ColliderClearance cc;
@@ -161,7 +199,7 @@ std::vector<ColliderClearance> hand_clearances(const HandModel& hand, const Kine
     std::vector<Vector3d> pts;
     pts.reserve(c.points_L.size());
     for (const Vector3d& p : c.points_L) pts.push_back(X * p);
-    const double d = convex_gap(object, vertices, pts, c.triangles, options.convex_step, options.max_gap, &cc.p_O);
+    const double d = convex_gap(object, vertices, triangles, pts, c.triangles, options.convex_step, options.max_gap, &cc.p_O);
     cc.gap = d >= options.max_gap ? std::numeric_limits<double>::infinity() : d;
     out.push_back(cc);
   }

@@ -833,6 +833,7 @@ MeshDistance& MeshDistance::operator=(MeshDistance&&) noexcept = default;
 
 bool MeshDistance::closed() const { return impl_->is_closed; }
 const std::vector<Vector3d>& MeshDistance::vertices() const { return impl_->vertices; }
+const std::vector<Eigen::Vector3i>& MeshDistance::triangles() const { return impl_->triangles; }
 
 double MeshDistance::distance(const Eigen::Vector3d& p, double upper_bound) const {
   double best2 = 0.0;

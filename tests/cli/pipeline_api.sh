@@ -86,6 +86,56 @@ local function shapes_of(opts)
 end
 assert(#shapes_of{ hold = "none", refine = false, aligning_shapes = 1 } == 1, "aligning_shapes = 1 pooled more")
 assert(#shapes_of{ hold = "none", refine = false, aligning_shapes = 2 } == 2, "aligning_shapes = 2: not two shapes")
+
+-- validity: a seated, closed wrap of the handle is force closure, touches with the palm, the
+-- thumb and the fingers and overlaps by at most 1 mm; the same hand pushed 4 mm into the
+-- handle (a grasp that would hold only through the overlap) is invalid and says where
+local wrap = pipeline.candidate(ctx, handle, "small_diameter", kept.alignments[1], 1)
+pipeline.seat(ctx, handle, wrap)
+pipeline.close(ctx, handle, wrap)
+pipeline.clear_overlap(ctx, handle, wrap)
+pipeline.quality(ctx, handle, wrap)
+local v = pipeline.validate(ctx, handle, wrap)
+assert(v.penetration <= 0.001, ("seated wrap overlaps by %.2f mm"):format(v.penetration * 1000))
+assert(v.touching.palm >= 1 and v.touching.thumb >= 1, "seated wrap: palm and thumb touch")
+local pushed = {}
+for k, x in pairs(wrap) do pushed[k] = x end
+pushed.reasons = {}
+pushed.X_OH = la.mul(wrap.X_OH, la.translation{ 0, 0, -0.004 })
+local pv = pipeline.validate(ctx, handle, pushed)
+assert(not pv.valid and pv.penetration > 0.003, "the pushed-in hand is not invalid")
+local said = false
+for _, r in ipairs(pv.reasons) do said = said or r:find("^penetration %d") ~= nil end
+assert(said, "no penetration reason: " .. table.concat(pv.reasons, "; "))
+-- a candidate that is not force closure, or whose hold test dropped it, says so
+local loose = {}
+for k, x in pairs(wrap) do loose[k] = x end
+loose.quality = { force_closure = false, epsilon = 0 }
+loose.hold = { status = "ok", settled = true, gravity = { ["gravity -z"] = true, ["gravity +y"] = false } }
+local lv = pipeline.validate(ctx, handle, loose)
+assert(table.concat(lv.reasons, ";"):find("not force closure", 1, true), "force closure reason")
+assert(table.concat(lv.reasons, ";"):find("drops under gravity +y", 1, true), "gravity reason")
+assert(pipeline.candidate_status(loose) == "rejected" or pipeline.candidate_status(loose) == "invalid", "status of loose")
+-- human finger postures: a swan neck, a DIP far beyond its PIP, a finger curled to its limit
+-- in the air are named
+local function posture(set)
+  local c = { shape = "small_diameter", q = ctx.hand:set(wrap.q, set) }
+  return table.concat(pipeline.posture_reasons(ctx, c, { index = true, middle = true, ring = true, little = true, thumb = true }), "; ")
+end
+assert(posture{ index_pip_flexion = math.rad(5), index_dip_flexion = math.rad(45) }:find("index finger swan neck"), "swan neck")
+assert(posture{ middle_pip_flexion = math.rad(30), middle_dip_flexion = math.rad(60) }:find("middle finger DIP/PIP 2.00"), "DIP/PIP")
+assert(posture{ index_pip_flexion = math.rad(45), index_dip_flexion = math.rad(30) } == "", "a human posture flagged")
+local air = table.concat(pipeline.posture_reasons(ctx, { shape = "small_diameter",
+  q = ctx.hand:set(wrap.q, { ring_pip_flexion = math.rad(100), ring_dip_flexion = math.rad(90) }) }, { thumb = true }), "; ")
+assert(air:find("ring pip flexion at its limit", 1, true), "limit without touching: " .. air)
+-- the human prior: a 40 mm handle suits the small wrap better than the large one
+assert(pipeline.prior(ctx, handle, "small_diameter", 0.04) > pipeline.prior(ctx, handle, "large_diameter", 0.04), "prior")
+-- one friction: the quality's cone is the object's friction
+assert(wrap.quality.mu == handle.friction, "quality friction")
+-- a region: poses outside it are dropped
+local far = pipeline.plan(ctx, handle, { hold = "none", refine = false, near = { 1, 1, 1 }, radius = 0.01 })
+assert(far.status == "no_alignment" and far.message:find("in the region", 1, true), "region: " .. tostring(far.message))
+raises(function() pipeline.plan(ctx, handle, { near = { 0, 0, 0 } }) end, "near and radius go together")
 print("pipeline api ok")
 LUA
 "$exe" run "$out/api.lua" || { echo "FAIL: pipeline api" >&2; exit 1; }

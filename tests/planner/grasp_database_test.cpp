@@ -89,6 +89,61 @@ TEST(GraspDatabase, AddingAPosedHandSavesIt) {
   EXPECT_EQ(load_grasp_database(path, hand).grasps.size(), after.grasps.size());
 }
 
+TEST(GraspDatabase, EveryShapeSaysWhatItNeedsAndWhatItIsFor) {
+  const HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
+  const GraspDatabase db = load_grasp_database(default_grasp_database_path(), hand);
+  for (const GraspShape& g : db.grasps) {
+    EXPECT_FALSE(g.object.forms.empty()) << g.name;
+    EXPECT_LT(g.object.size_min, g.object.size_max) << g.name;
+    EXPECT_LT(g.object.size_max, 1.0) << g.name;
+  }
+  const GraspShape& wrap = db.grasps[static_cast<size_t>(db.find("large_diameter"))];
+  EXPECT_TRUE(wrap.needs.palm && wrap.needs.thumb);
+  EXPECT_EQ(wrap.needs.fingers, 3);
+  EXPECT_NEAR(wrap.object.size_min, 0.055, 1e-12);
+  const GraspShape& pinch = db.grasps[static_cast<size_t>(db.find("lateral_pinch"))];
+  EXPECT_FALSE(pinch.needs.palm);
+  EXPECT_EQ(pinch.needs.fingers, 1);
+  EXPECT_EQ(pinch.object.forms, std::vector<std::string>{"thin"});
+}
+
+TEST(GraspDatabase, RequirementsDefaultFromTheContactsAndSurviveASave) {
+  const HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
+  const std::string path = out_dir() + "/needs.json";
+  std::string q = "[0";
+  for (int i = 1; i < 25; ++i) q += ", 0";
+  q += "]";
+  std::ofstream(path) << "{\"format\": \"graspsim-grasps-1\", \"grasps\": [{\"name\": \"x\", \"kind\": \"power\", "
+                         "\"q_deg\": " << q << ", \"contacts\": [\"palm_1\", \"palm_2\", \"index_distal\"]}]}";
+  GraspDatabase db = load_grasp_database(path, hand);
+  EXPECT_TRUE(db.grasps[0].needs.palm);
+  EXPECT_FALSE(db.grasps[0].needs.thumb);
+  EXPECT_EQ(db.grasps[0].needs.fingers, 1);
+  EXPECT_TRUE(db.grasps[0].object.forms.empty());
+  // a saved shape keeps its requirement and its objects
+  GraspShape g = db.grasps[0];
+  g.name = "y";
+  g.needs.fingers = 2;
+  g.object.forms = {"prismatic"};
+  g.object.size_min = 0.02;
+  g.object.size_max = 0.04;
+  add_grasp_to_file(path, hand, g);
+  db = load_grasp_database(path, hand);
+  const GraspShape& y = db.grasps[static_cast<size_t>(db.find("y"))];
+  EXPECT_EQ(y.needs.fingers, 2);
+  EXPECT_EQ(y.object.forms, std::vector<std::string>{"prismatic"});
+  EXPECT_NEAR(y.object.size_max, 0.04, 1e-12);
+  // bad values name the key
+  std::ofstream(path) << "{\"format\": \"graspsim-grasps-1\", \"grasps\": [{\"name\": \"x\", \"q_deg\": " << q
+                      << ", \"contacts\": [\"palm_1\", \"palm_2\", \"index_distal\"], \"for\": {\"forms\": [\"cube\"]}}]}";
+  try {
+    load_grasp_database(path, hand);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("for.forms: \"cube\""), std::string::npos) << e.what();
+  }
+}
+
 TEST(GraspDatabase, BadFilesNameTheProblem) {
   const HandModel hand = load_hand_model(HandSide::kRight, HandSize{});
   const std::string path = out_dir() + "/bad.json";

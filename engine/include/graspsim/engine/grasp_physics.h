@@ -138,6 +138,7 @@ struct HoldOptions {
   // squeeze (saturated motors) threw objects out, and where the numbers come from.
   double hold_force = 10.0;          // N
   double squeeze_force = 2.0;        // N per touching finger (0: no squeeze, a rigid cage)
+  double thumb_squeeze_force = -1.0;  // N for the thumb, which opposes the fingers (< 0: squeeze_force)
   double preload_deg = 5.0;          // deg, largest squeeze advance of a joint
   double contact_stiffness = 2000.0;  // N/m of the skin (0: rigid contacts); fingertip pulp ~1-3 N/mm
   double contact_damping = 10.0;      // N s/m of the skin
@@ -248,8 +249,9 @@ struct HoldResult {
 };
 
 // the hold test of the closed posture q_closed of `model` at X_WH on `object` at X_WO
-// (contacts_closed: the closed grasp's contacts for the weakest direction; may be empty, then
-// the contacts after settling are used). Deterministic: a fresh Bullet world per call, reset
+// (contacts_closed: the closed grasp's contacts, which the squeeze presses and the weakest
+// direction uses; may be empty: then the links within 1 mm of the object in the exact geometry
+// (hand_clearance.h) are pressed and the contacts after settling give the weakest direction). Deterministic: a fresh Bullet world per call, reset
 // to the settled state between directions. Throws InputError for an open mesh without an
 // explicit mass, bad sizes or options.
 HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,

@@ -9,8 +9,11 @@
 // sampled minimum is within capsule_step / 2 of the true one and the refinement usually closes
 // that gap. Prisms (convex): the smaller of the signed distances of points on the prism's
 // surface (a grid of spacing convex_step on every face, plus the corners) and minus the depth
-// of the mesh vertices inside the prism (distance to its nearest face), so an object edge
-// poking into the palm between surface points is seen too.
+// of the mesh inside the prism: every mesh triangle is clipped to the prism and the clipped
+// polygon probed (its corners, centroid and the points halfway to them; the depth, the distance
+// to the prism's nearest face, is concave over it), so an object edge poking into the palm
+// between surface points is seen too (a lower bound of the depth, exact when the deepest point
+// is a probe, as for an edge or a face that comes in through the palm's face).
 // Signs: closed meshes use the winding-number inside test (MeshDistance::inside), open meshes
 // the side of the closest feature. Frames: H hand, O object mesh, X_OH the hand in the object.
 #pragma once

@@ -40,8 +40,9 @@ class MeshDistance {
   MeshDistanceResult query(const Eigen::Vector3d& p) const;
   // true when the mesh has no boundary edge (by vertex index); inside tests need it
   bool closed() const;
-  // the mesh's vertices (m, the mesh frame), as copied at construction
+  // the mesh's vertices (m, the mesh frame) and triangles, as copied at construction
   const std::vector<Eigen::Vector3d>& vertices() const;
+  const std::vector<Eigen::Vector3i>& triangles() const;
   // unsigned distance only (no inside test, faster). the search stops once the distance is
   // known to exceed upper_bound: then some value > upper_bound is returned.
   double distance(const Eigen::Vector3d& p, double upper_bound = 1e300) const;
