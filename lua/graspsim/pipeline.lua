@@ -83,8 +83,10 @@ M.object_defaults = {
   mass = false,          -- kg; required for an open mesh (no volume)
   -- the friction coefficient of the hand-object pair, the one number the quality (its cone)
   -- and the hold test (bullet's contact friction) both use: 0.64, bullet's product of its 0.8
-  -- defaults for the two bodies, within the 0.5-1.0 of skin on dry everyday materials
-  friction = 0.64,
+  -- defaults for the two bodies, within the 0.5-1.0 of skin on dry everyday materials. Written
+  -- as that product: the hold test's gravity outcomes are chaotic in it (0.64 and 0.8 x 0.8,
+  -- 1e-16 apart, hold the YCB mug's best wrap in 4 and in 6 of 6 directions; docs/validity.md)
+  friction = 0.8 * 0.8,
 }
 
 -- source: a file path or a graspsim Mesh. -> object {mesh, info, name, path, X_WO, warnings,

@@ -8,7 +8,7 @@ rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$exe" plan --out "$out/plan" --k 2 --hold gravity --size 200 >"$out/stdout" 2>"$out/stderr"
+"$exe" plan --out "$out/plan" --hold gravity --size 200 >"$out/stdout" 2>"$out/stderr"
 rc=$?
 [ "$rc" -eq 0 ] || fail "plan: exit $rc; stderr: $(cat "$out/stderr")"
 grep -q "^rank status" "$out/stdout" || fail "no summary table: $(cat "$out/stdout")"
@@ -53,7 +53,7 @@ LUA
 grep -q '<img src="candidate_1.png"' "$out/plan/report.html" || fail "report.html does not show the images"
 
 # determinism: the same run again gives the same candidates and numbers (times aside)
-"$exe" plan --out "$out/plan2" --k 2 --hold gravity --size 200 --quiet >"$out/stdout2" 2>&1 || fail "second run"
+"$exe" plan --out "$out/plan2" --hold gravity --size 200 --quiet >"$out/stdout2" 2>&1 || fail "second run"
 cut -c1-70 "$out/stdout" | grep -E '^[0-9]' >"$out/a.txt"
 cut -c1-70 "$out/stdout2" | grep -E '^[0-9]' >"$out/b.txt"
 cmp -s "$out/a.txt" "$out/b.txt" || fail "two runs differ: $(diff "$out/a.txt" "$out/b.txt")"
