@@ -5,7 +5,7 @@
 --               [--hold full|gravity|none] [--hold-top N] [--side right|left] [--preset NAME]
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
 --               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
---               [--near X,Y,Z --radius R]
+--               [--near X,Y,Z --radius R] [--grip N]
 -- The automatic level of the thesis (Table 3.1): the best-matching hand shape from the
 -- database, its alignments grouped into K candidates (default 4), the upper body reaching each
 -- wrist pose (unreachable or awkward postures are rejected), fingertip refinement, closing the
@@ -17,7 +17,9 @@
 -- A candidate is ok only when it is a valid grasp: force closure, no hand collider deeper than
 -- 1 mm in the object, the parts of the hand its shape needs touching, all 6 gravity directions
 -- held where the hold test ran, finger postures a person makes; else it is invalid, with reasons.
--- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only.
+-- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only. --grip N:
+-- the hold test's grip, the total normal force the fingers press with (default 6% of the
+-- person's maximum grip: 32 N for a man, 19 N for a woman).
 -- Exit: 0 with at least one valid grasp, 1 when none is valid (the report says why), 2 for bad
 -- input (missing or malformed mesh, bad option).
 local args = require "graspsim.args"
@@ -26,13 +28,13 @@ local pipeline = require "graspsim.pipeline"
 local usage = "graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K] " ..
   "[--count N] [--shapes N] [--kinds LIST] [--no-refine] [--hold full|gravity|none] [--hold-top N] " ..
   "[--side right|left] [--preset NAME] [--stature M] [--density KG_M3] [--mass KG] [--friction MU] " ..
-  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R]"
+  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R] [--grip N]"
 local opt, rest = args.parse({...}, {
   out = "string", units = "string", scale = "number", seed = "integer", k = "integer",
   count = "integer", shapes = "integer", kinds = "string", no_refine = "flag", hold = "string",
   hold_top = "integer", side = "string", preset = "string", stature = "number", density = "number",
   mass = "number", friction = "number", size = "integer", no_images = "flag", quiet = "flag",
-  body = "string", db = "string", workers = "integer", near = "string", radius = "number",
+  body = "string", db = "string", workers = "integer", near = "string", radius = "number", grip = "number",
 }, usage)
 if #rest > 1 then graspsim.usage_error("expected at most one mesh file, got " .. #rest .. "\nusage: " .. usage) end
 
@@ -54,6 +56,7 @@ check(opt.friction == nil or opt.friction >= 0, ("--friction must be >= 0, got %
 check(opt.workers == nil or (opt.workers >= 1 and opt.workers <= 64), ("--workers must be 1..64, got %s"):format(tostring(opt.workers)))
 check(opt.size == nil or (opt.size >= 64 and opt.size <= 2048), ("--size must be 64..2048 px, got %s"):format(tostring(opt.size)))
 check((opt.near == nil) == (opt.radius == nil), "--near and --radius go together")
+check(opt.grip == nil or (opt.grip >= 0 and opt.grip <= 1000), ("--grip must be 0..1000 N, got %s"):format(tostring(opt.grip)))
 check(opt.radius == nil or (opt.radius > 0 and opt.radius < math.huge), ("--radius must be > 0, got %s"):format(tostring(opt.radius)))
 local near
 if opt.near then
@@ -108,7 +111,7 @@ end
 local ok_plan, plan = pcall(pipeline.plan, ctx, object, {
   count = opt.count, k = opt.k, shapes = opt.shapes, kinds = kinds, refine = not opt.no_refine,
   hold = opt.hold, hold_top = opt.hold_top, progress = progress, workers = opt.workers, pictures = pictures,
-  near = near or nil, radius = opt.radius and opt.radius * (pipeline.units[opt.units or "m"] or 1) * (opt.scale or 1) or nil,
+  grip = opt.grip, near = near or nil, radius = opt.radius and opt.radius * (pipeline.units[opt.units or "m"] or 1) * (opt.scale or 1) or nil,
 })
 if not ok_plan then
   if pictures then pipeline.remove_tree(pictures.dir) end

@@ -520,17 +520,29 @@ function M.quality(ctx, object, cand, contacts, opts)
   return cand.quality
 end
 
+-- the person's maximum grip (N, Jamar dynamometer, right hand, ages 20-24, Mathiowetz et al.
+-- 1985: men 121.0 lb, women 70.4 lb; REFERENCE.md s8), by the hand preset's sex
+M.max_grip = { male = 538.0, female = 313.0 }
+
 M.hold_defaults = {
   tests = "gravity",   -- "full" (6 gravity + 12 ramps + weakest), "gravity" (6 directions), "none"
-  -- an active squeeze: the total normal force (N) the fingers press with beyond what holding the
-  -- closed posture takes; the thumb presses with half of it, the touching fingers share the
-  -- other half, each as a position preload into the compliant skin (docs/physics.md). 0: none,
-  -- the grip is the flexion motors' reaction (each joint holds its posture with up to 10 N at
-  -- the fingertip) to the load. 0 by default: on bench/validity.lua a squeeze makes fewer grasps
-  -- hold (2 N per digit: 11 of 32 objects valid, none: 14), Bullet's contacts throw the
-  -- squeezed pinches out (docs/physics.md, "Why the squeeze failed")
-  grip = 0,
+  -- the grip: the total normal force (N) the fingers' flexion muscles press with, on top of the
+  -- motors holding the closed posture; the thumb presses with half of it, the touching fingers
+  -- share the other half, each as a position preload into the compliant skin (docs/physics.md,
+  -- the squeeze). false: grip_fraction of the person's maximum grip (M.max_grip): 0.06 is
+  -- 32 N for a man, 19 N for a woman, a light holding grip (people hold light objects well
+  -- below 30% of their maximum, REFERENCE.md s8); on bench/validity.lua it held the most
+  -- grasps of 0, 16 and 32 N (docs/validity.md)
+  grip = false,
+  grip_fraction = 0.06,
 }
+
+-- the grip (N) of the hold test for the person of ctx (opts: M.hold_defaults)
+function M.grip(ctx, opts)
+  local o = options(opts, M.hold_defaults, "pipeline.grip")
+  if o.grip then return o.grip end
+  return o.grip_fraction * M.max_grip[ctx.preset:match("^female") and "female" or "male"]
+end
 
 local function hold_summary(h, seconds)
   local gravity = {}
@@ -557,7 +569,7 @@ function M.hold(ctx, object, cand, opts)
       error(("pipeline.hold: tests must be full, gravity or none, got '%s'"):format(tostring(o.tests)), 2)
     end
     local full = o.tests == "full"
-    local grip = o.grip
+    local grip = M.grip(ctx, o)
     if type(grip) ~= "number" or grip < 0 or grip ~= grip then
       error(("pipeline.hold: grip must be a number >= 0 (N), got %s"):format(tostring(grip)), 2)
     end
@@ -844,6 +856,7 @@ M.plan_defaults = {
   -- a region of the object (its mesh frame): only hand poses whose contact samples' centroid
   -- lies within radius (m) of near = {x, y, z} are kept (false: the whole object)
   near = false, radius = false,
+  grip = false,           -- the hold test's grip (N; false: M.hold_defaults)
   -- processes for the per-candidate stages (upper body, fingertips, closing); false: the
   -- processors, at most 4 (graspsim.parallel). The results do not depend on it
   workers = false,
@@ -1128,7 +1141,7 @@ function M.plan(ctx, object, opts)
       if (cand.status == "ok" or cand.status == "awkward") and tested < o.hold_top and not held then
         tested = tested + 1
         say(("candidate %d: hold test (%s)"):format(cand.order, o.hold))
-        M.hold(ctx, object, cand, { tests = o.hold })
+        M.hold(ctx, object, cand, { tests = o.hold, grip = o.grip })
         M.validate(ctx, object, cand)
         cand.status = candidate_status(cand)
         if cand.validity.valid or cand.hold.status ~= "ok" then held = cand end
