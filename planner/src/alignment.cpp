@@ -742,10 +742,17 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
           // the surface near the closest ones: measured on five objects and all 16 grasps, the
           // same number of alignments and RMS errors within 0.1 mm as with exact closest
           // points); the tests below are exact
+          // the target is the projection onto the plane of the nearest node's triangle, not
+          // the closest point on that triangle: on a fine mesh (triangles smaller than the grid
+          // spacing) the triangle's clamped closest point pins the targets to the grid and the
+          // fits collapse onto a few poses (a 60 mm sphere of 330k triangles found no alignment,
+          // the same sphere of 20k did); the tangent plane does not depend on the triangle size
           for (int it = 0; it < 2; ++it) {
             for (size_t k = 0; k < hs.size(); ++k) {
               from[k] = hs[k].p;
-              to[k] = object.approximate_closest_point(X * hs[k].p, true).closest;
+              const Vector3d p = X * hs[k].p;
+              const MeshDistanceResult r = object.approximate_closest_point(p, true);
+              to[k] = p - (p - r.closest).dot(r.normal) * r.normal;
             }
             X = fit_rigid(from, to);
           }

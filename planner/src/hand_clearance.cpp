@@ -90,13 +90,17 @@ double convex_gap(const MeshDistance& object, const std::vector<Vector3d>& verti
   for (const Vector3d& p : pts) test(p);
   // face planes (outward) for the vertex test
   std::vector<std::pair<Vector3d, double>> planes;
+  // the dorsal face (the second outline, hand_model.h) is gridded only at its corners: an
+  // object reaches it only through the palmar face or the sides
+  const int half = static_cast<int>(pts.size() / 2);
   for (const Eigen::Vector3i& t : tris) {
     const Vector3d &a = pts[static_cast<size_t>(t[0])], &b = pts[static_cast<size_t>(t[1])],
                    &c = pts[static_cast<size_t>(t[2])];
     const Vector3d e1 = b - a, e2 = c - a;
+    const bool dorsal = t[0] >= half && t[1] >= half && t[2] >= half;
     const int n1 = std::max(1, static_cast<int>(std::ceil(e1.norm() / step)));
     const int n2 = std::max(1, static_cast<int>(std::ceil(e2.norm() / step)));
-    for (int i = 0; i <= n1; ++i) {
+    for (int i = 0; i <= n1 && !dorsal; ++i) {
       for (int j = 0; j <= n2; ++j) {
         const double u = static_cast<double>(i) / n1, v = static_cast<double>(j) / n2;
         if (u + v > 1.0 + 1e-12) continue;
@@ -111,13 +115,12 @@ double convex_gap(const MeshDistance& object, const std::vector<Vector3d>& verti
   Eigen::AlignedBox3d box;
   for (const Vector3d& p : pts) box.extend(p);
   std::vector<Vector3d> poly, next;
-  for (const Eigen::Vector3i& t : triangles_O) {
+  std::vector<int> near;
+  object.triangles_in_box(box.min(), box.max(), &near);
+  for (int ti : near) {
+    const Eigen::Vector3i& t = triangles_O[static_cast<size_t>(ti)];
     const Vector3d &a = vertices_O[static_cast<size_t>(t[0])], &b = vertices_O[static_cast<size_t>(t[1])],
                    &c = vertices_O[static_cast<size_t>(t[2])];
-    Eigen::AlignedBox3d tb(a);
-    tb.extend(b);
-    tb.extend(c);
-    if (!tb.intersects(box)) continue;
     poly.assign({a, b, c});
     for (const auto& [n, d] : planes) {
       next.clear();

@@ -528,7 +528,10 @@ void MeshDistance::Impl::build_grid() const {
   }
   const Vector3d box = bbox_hi - bbox_lo;
   double h = std::max(std::cbrt((box + Vector3d::Constant(2.0 * margin)).prod() / kNodes), 1e-9 * scale);
-  // coarser for meshes of large triangles: at most 24 triangle tests per node
+  // coarser for meshes of large triangles: at most 24 triangle tests per node, or 32 per
+  // triangle (a triangle smaller than the spacing still tests the ~(1 + sqrt 3)^3 = 20 nodes
+  // of its band, whatever the spacing: coarsening cannot lower that, and a fine scan would
+  // otherwise end with one node a metre)
   for (int attempt = 0; attempt < 30; ++attempt) {
     const double gg = h * std::sqrt(3.0) / 2.0 * (1.0 + 1e-9);
     double work = 0.0;
@@ -537,7 +540,7 @@ void MeshDistance::Impl::build_grid() const {
       for (int k = 0; k < 3; ++k) w *= (thi[i][k] - tlo[i][k] + 2.0 * gg) / h + 1.0;
       work += w;
     }
-    if (work <= 24.0 * kNodes) break;
+    if (work <= 24.0 * kNodes || work <= 32.0 * static_cast<double>(nt)) break;
     h *= 1.25;
   }
   // the outer two layers of nodes stay out of the band (the flood fill below relies on it)
@@ -834,6 +837,32 @@ MeshDistance& MeshDistance::operator=(MeshDistance&&) noexcept = default;
 bool MeshDistance::closed() const { return impl_->is_closed; }
 const std::vector<Vector3d>& MeshDistance::vertices() const { return impl_->vertices; }
 const std::vector<Eigen::Vector3i>& MeshDistance::triangles() const { return impl_->triangles; }
+
+void MeshDistance::triangles_in_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::vector<int>* out) const {
+  const Impl& m = *impl_;
+  if (m.nodes.empty()) return;
+  auto meets = [&](const Vector3d& a, const Vector3d& b) {
+    return (a.array() <= hi.array()).all() && (b.array() >= lo.array()).all();
+  };
+  std::vector<int> stack{0};
+  while (!stack.empty()) {
+    const Node& n = m.nodes[static_cast<size_t>(stack.back())];
+    stack.pop_back();
+    if (!meets(n.lo, n.hi)) continue;
+    if (n.count > 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        const int t = m.order[static_cast<size_t>(i)];
+        const Eigen::Vector3i& f = m.triangles[static_cast<size_t>(t)];
+        const Vector3d &a = m.vertices[static_cast<size_t>(f[0])], &b = m.vertices[static_cast<size_t>(f[1])],
+                       &c = m.vertices[static_cast<size_t>(f[2])];
+        if (meets(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c))) out->push_back(t);
+      }
+    } else {
+      stack.push_back(n.first);
+      stack.push_back(n.first + 1);
+    }
+  }
+}
 
 double MeshDistance::distance(const Eigen::Vector3d& p, double upper_bound) const {
   double best2 = 0.0;

@@ -34,6 +34,9 @@ PalmSeatResult seat_palm(const HandModel& hand, const KinematicState& state, con
   check(o.resolution, true, "resolution");
   HandClearanceOptions co;
   co.capsules = false;
+  // a coarser surface grid than the validity's: on a convex surface of radius >= 30 mm its
+  // points miss the smallest gap by at most (3 mm / 2)^2 / 60 mm = 0.04 mm
+  co.convex_step = 0.003;
   co.max_gap = std::max(0.01, o.max_approach + o.touch_tolerance);
   PalmSeatResult r;
   r.X_OH = X_OH;

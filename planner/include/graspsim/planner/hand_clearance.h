@@ -8,7 +8,8 @@
 // search on its two neighbouring intervals; the signed distance is 1-Lipschitz, so the
 // sampled minimum is within capsule_step / 2 of the true one and the refinement usually closes
 // that gap. Prisms (convex): the smaller of the signed distances of points on the prism's
-// surface (a grid of spacing convex_step on every face, plus the corners) and minus the depth
+// surface (a grid of spacing convex_step on the palmar face and the sides, plus the corners:
+// an object reaches the dorsal face only through those) and minus the depth
 // of the mesh inside the prism: every mesh triangle is clipped to the prism and the clipped
 // polygon probed (its corners, centroid and the points halfway to them; the depth, the distance
 // to the prism's nearest face, is concave over it), so an object edge poking into the palm

@@ -43,6 +43,9 @@ class MeshDistance {
   // the mesh's vertices (m, the mesh frame) and triangles, as copied at construction
   const std::vector<Eigen::Vector3d>& vertices() const;
   const std::vector<Eigen::Vector3i>& triangles() const;
+  // the triangles (indices into triangles()) whose bounding boxes meet the box [lo, hi] (the
+  // mesh frame), through the bounding-volume tree, appended to out in no fixed order
+  void triangles_in_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::vector<int>* out) const;
   // unsigned distance only (no inside test, faster). the search stops once the distance is
   // known to exceed upper_bound: then some value > upper_bound is returned.
   double distance(const Eigen::Vector3d& p, double upper_bound = 1e300) const;
