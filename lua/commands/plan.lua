@@ -14,6 +14,7 @@
 -- shoulder. Writes into DIR (default out/plan): report.json, report.html (open it in a browser),
 -- candidate_<rank>.png (upper body and hand) and candidates.png; all or nothing.
 -- Prints a summary table; progress goes to stderr (--quiet silences it).
+-- --k K: the candidates reported (default 4; 0: automatic, one per pool of alignment groups).
 -- A candidate is ok only when it is a valid grasp: force closure, no hand collider deeper than
 -- 1 mm in the object, the parts of the hand its shape needs touching, all 6 gravity directions
 -- held where the hold test ran, finger postures a person makes; else it is invalid, with reasons.
@@ -78,9 +79,22 @@ local function progress(msg)
   if not opt.quiet then io.stderr:write("plan: " .. msg .. "\n") io.stderr:flush() end
 end
 
+-- the output folder first: a path that cannot hold the report is refused before any work; a
+-- folder made here is removed again when the input is then refused (nothing written)
+local out = opt.out or "out/plan"
+local made_out = graspsim.list_dir(out) == nil
+do
+  local mok, merr = graspsim.mkdir_p(out)
+  if not mok then graspsim.usage_error(("--out: cannot write the report to '%s': %s"):format(out, tostring(merr))) end
+end
+local function input_error(msg)
+  if made_out then os.remove(out) end
+  graspsim.usage_error(msg)
+end
+
 local ok_setup, ctx = pcall(pipeline.setup, { side = opt.side, preset = opt.preset, stature = opt.stature, seed = opt.seed,
   body = opt.body, database = opt.db })
-if not ok_setup then graspsim.usage_error(tostring(ctx)) end
+if not ok_setup then input_error(tostring(ctx)) end
 
 local object, oerr
 local object_opts = { units = opt.units, scale = opt.scale, density = opt.density, mass = opt.mass, friction = opt.friction }
@@ -92,19 +106,13 @@ else
   object_opts.name = "built-in tool handle (40 x 140 mm)"
   object, oerr = pipeline.object(ctx, graspsim.mesh.cylinder{ radius = 0.02, height = 0.14, segments = 48, name = "handle" }, object_opts)
 end
-if not object then graspsim.usage_error(oerr) end
+if not object then input_error(oerr) end
 for _, w in ipairs(object.warnings) do io.stderr:write("plan: warning: " .. w .. "\n") end
 
-local out = opt.out or "out/plan"
 -- the pictures are made while the hold test runs, in a staging folder of the output folder
 -- (removed whatever happens; a killed run's is removed by the next run's write_report)
 local pictures
 if not opt.no_images then
-  local mok, merr = graspsim.mkdir_p(out)
-  if not mok then
-    io.stderr:write(("graspsim: cannot write the report to %s: %s\n"):format(out, tostring(merr)))
-    os.exit(1)
-  end
   pictures = { dir = graspsim.path_join(out, (".staging-pictures-%d"):format(graspsim.process.pid())), size = opt.size }
   assert(graspsim.mkdir_p(pictures.dir))
 end

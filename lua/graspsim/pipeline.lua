@@ -115,6 +115,12 @@ function M.object(ctx, source, opts)
   if not (info.area > 0) or info.max_extent < 1e-4 then
     return nil, ("%s: degenerate mesh (area %g m^2, extent %g m)"):format(path or info.name, info.area, info.max_extent)
   end
+  if info.num_triangles < 4 then
+    return nil, ("%s: degenerate mesh (%d triangles: an object needs at least 4)"):format(path or info.name, info.num_triangles)
+  end
+  if info.closed and not (math.abs(info.volume) > 1e-12) then
+    return nil, ("%s: degenerate mesh (closed but with no volume, %g m^3)"):format(path or info.name, info.volume)
+  end
   if not info.closed and not o.mass then
     warnings[#warnings + 1] = ("%s is open (%d boundary edges): no volume, so the physics needs a mass (--mass); "
       .. "the hold test is skipped"):format(path or info.name, info.boundary_edges)

@@ -33,6 +33,24 @@ expect 2 "--side: 'middle' is not right or left" --side middle
 expect 2 "unknown option '--colour'" --colour red
 expect 2 "expected at most one mesh file" a.obj b.obj
 expect 2 "--units and --scale apply to a mesh file" --scale 2
+expect 2 "--near and --radius go together" --near 0,0,0
+expect 2 "--grip must be 0..1000 N, got -3" --grip -3
+
+# a one-triangle mesh is degenerate input (exit 2), and nothing is written: not even the folder
+printf 'v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nf 1 2 3\n' >"$out/one_triangle.obj"
+"$exe" plan "$out/one_triangle.obj" --out "$out/one" --quiet >"$out/stdout" 2>"$out/stderr"
+rc=$?
+[ "$rc" -eq 2 ] || fail "one triangle: exit $rc, expected 2; stderr: $(cat "$out/stderr")"
+grep -qF "one_triangle.obj: degenerate mesh (1 triangles" "$out/stderr" || fail "one triangle: $(cat "$out/stderr")"
+[ ! -e "$out/one" ] || fail "one triangle: the output folder was left behind"
+
+# an --out that is a file is refused before any work (exit 2, the message names it)
+touch "$out/a_file"
+"$exe" plan --out "$out/a_file" >"$out/stdout" 2>"$out/stderr"
+rc=$?
+[ "$rc" -eq 2 ] || fail "--out a file: exit $rc, expected 2"
+grep -qF -- "--out: cannot write the report to '$out/a_file'" "$out/stderr" || fail "--out a file: $(cat "$out/stderr")"
+grep -q "matching" "$out/stderr" && fail "--out a file: the plan started before the check"
 
 # a mesh at the wrong scale (a 1 mm cube read as metres) plans nothing: exit 1, a report
 # that says why, and the message names the object
