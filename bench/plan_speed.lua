@@ -14,7 +14,7 @@ assert(graspsim.mkdir_p(out))
 
 local median = require("graspsim.stats").median
 
-local stages = { "match", "align", "cluster", "upper_body", "refine", "close", "quality", "hold", "render" }
+local stages = { "match", "align", "cluster", "upper_body", "contact", "quality", "hold", "render" }
 local function run(mesh, extra)
   local dir = graspsim.path_join(out, mesh)
   local argv = { graspsim.executable, "plan", graspsim.path_join(meshes, mesh .. ".obj"), "--out", dir, "--quiet" }

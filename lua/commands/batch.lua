@@ -11,8 +11,9 @@
 -- DIR/objects/<index>_<name>/. Each plan runs its candidates in --workers processes (default:
 -- the processors divided by the plans running at once).
 -- As each object finishes, one JSON line is appended to DIR/results.jsonl (with --shard I/N:
--- DIR/results-<I>-of-<N>.jsonl): {index, object, scale, status ("ok" | "no_grasp" |
--- "failed"), exit_code, message, best candidate, seconds, report}. A rerun skips the objects
+-- DIR/results-<I>-of-<N>.jsonl): {index, object, scale, status ("ok": a valid grasp |
+-- "invalid": candidates, none of them valid | "no_grasp": no candidate | "failed"), exit_code,
+-- message, best candidate (with its validity reasons), seconds, report}. A rerun skips the objects
 -- already in the results file (--retry-failed reruns the failed ones), so an interrupted batch
 -- loses only the objects that were running. --shard I/N (0 <= I < N) takes the objects whose
 -- 0-based line index is I modulo N: a Slurm job array runs `--shard $SLURM_ARRAY_TASK_ID/N`.
@@ -165,7 +166,8 @@ local function record(o, dir, status, seconds)
   elseif status.code == 0 and type(report) == "table" then
     r.status = "ok"
   elseif status.code == 1 and type(report) == "table" then
-    r.status, r.message = "no_grasp", report.message
+    r.status = #report.candidates > 0 and "invalid" or "no_grasp"
+    r.message = report.message
   else
     r.status = "failed"
     r.message = last or ("graspsim plan exited with code %d"):format(status.code)
@@ -174,8 +176,9 @@ local function record(o, dir, status, seconds)
     r.candidates = #report.candidates
     local b = report.candidates[1]
     if b then
-      r.best = { hand_shape = b.hand_shape, status = b.status, epsilon = b.quality.epsilon,
-                 force_closure = b.quality.force_closure, gravity_held = b.hold.gravity_held,
+      r.best = { hand_shape = b.hand_shape, status = b.status, valid = b.valid, reasons = b.reasons,
+                 epsilon = b.quality.epsilon, force_closure = b.quality.force_closure,
+                 penetration_mm = b.penetration_mm, gravity_held = b.hold.gravity_held,
                  comfort = b.upper_body.comfort }
     end
     r.times_ms = report.times_ms
@@ -227,7 +230,7 @@ results:close()
 local wall = graspsim.clock() - t_batch
 
 -- the summary over the whole results file of this shard
-local counts = { ok = 0, no_grasp = 0, failed = 0 }
+local counts = { ok = 0, invalid = 0, no_grasp = 0, failed = 0 }
 local last = {}
 for line in read_all(results_path):gmatch("[^\n]+") do
   local r = graspsim.json_decode(line)
@@ -244,6 +247,7 @@ for _, o in ipairs(objects) do
       b and type(b.gravity_held) == "number" and (b.gravity_held .. "/6") or "-", r.seconds or 0))
   end
 end
-print(("batch: %d ok, %d without a usable grasp, %d failed; this run: %d objects in %.1f s with %d processes; results: %s")
-  :format(counts.ok, counts.no_grasp, counts.failed, #todo, wall, math.min(jobs, math.max(1, #todo)), results_path))
+print(("batch: %d valid, %d invalid, %d without a grasp, %d failed; this run: %d objects in %.1f s with %d processes; results: %s")
+  :format(counts.ok, counts.invalid, counts.no_grasp, counts.failed, #todo, wall, math.min(jobs, math.max(1, #todo)),
+    results_path))
 if failed > 0 or counts.failed > 0 then os.exit(1) end

@@ -843,9 +843,9 @@ function M.sheet_path(dir) return graspsim.path_join(dir, "sheet.png") end
 
 M.plan_defaults = {
   count = 1000,           -- object samples
-  shapes = 12,            -- try at most this many hand shapes (power first; human prior, match rank)
+  shapes = 10,            -- try at most this many hand shapes (power first; human prior, match rank)
   aligning_shapes = 4,    -- carry the candidates of up to this many hand shapes that align
-  per_shape = 2,          -- candidates carried per hand shape (its best upper-body postures)
+  per_shape = 3,          -- candidates carried per hand shape (its best upper-body postures)
   kinds = false,          -- allowed kinds, e.g. {power = true} (false: power and precision)
   k = 4,                  -- candidates reported (the best k of all carried)
   pool = 3,               -- each shape's alignments are grouped into pool x per_shape groups;
@@ -883,8 +883,9 @@ local function candidate_status(c)
 end
 M.candidate_status = candidate_status
 
--- candidates first: valid ones, then by the human prior of their hand shape, comfort, hold
--- result, epsilon and discomfort
+-- candidates first: valid ones (held in physics first), then comfortable before awkward (the
+-- thesis's upper-body filter, Fig. 4.7 right), then by the human prior of their hand shape,
+-- the hold result, epsilon and discomfort
 local function rank_candidates(list)
   local function key(c)
     local valid = (#c.reasons == 0 and c.validity and c.validity.valid) and 1 or 0
@@ -894,7 +895,7 @@ local function rank_candidates(list)
     local gravity = c.hold and c.hold.gravity_held or 0
     local eps = c.quality and c.quality.epsilon or 0
     local discomfort = c.body and c.body.comfort and c.body.comfort.discomfort or math.huge
-    return { valid, verified, usable, c.prior or 0, comfortable, gravity, eps, -discomfort }
+    return { valid, verified, usable, comfortable, c.prior or 0, gravity, eps, -discomfort }
   end
   table.sort(list, function(a, b)
     local ka, kb = key(a), key(b)
@@ -966,15 +967,18 @@ function M.plan(ctx, object, opts)
   end)
   -- at most aligning_shapes - 1 shapes of one kind, so that both kinds are tried
   local per_kind = {}
-  -- a second pass with the distance threshold relaxed by relax_threshold for the shapes that
-  -- did not fit (scans leave samples a little off a curved wall: the YCB mug fits power_sphere
-  -- at 10 mm)
+  -- a second pass with the distance threshold relaxed by relax_threshold when no power shape
+  -- fits (scans leave samples a little off a curved wall: the YCB mug fits power_sphere at
+  -- 10 mm; the drill's handle the small-diameter wrap)
   local found = {}
   plan.times.align = 0
   local thresholds = { o.distance_threshold }
   if o.relax_threshold then thresholds[2] = o.distance_threshold * o.relax_threshold end
   local done = {}
-  for _, threshold in ipairs(thresholds) do
+  for pass, threshold in ipairs(thresholds) do
+    -- the relaxed pass only when the first found no power shape (a person takes a tool by
+    -- its handle when it can; each shape tried costs 10-400 ms)
+    if pass > 1 and ((per_kind.power or 0) > 0 or not kinds.power) and #found > 0 then break end
     local tried = 0
     for _, r in ipairs(order) do
       if tried >= o.shapes or #found >= o.aligning_shapes then break end

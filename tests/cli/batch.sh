@@ -29,6 +29,15 @@ grep -q "missing.obj': file not found" "$res" || fail "the failure message does 
 grep -q '"index":3,.*"status":"failed"' "$res" || fail "malformed mesh not recorded as failed"
 grep -q '"index":4,.*"status":"no_grasp"' "$res" || fail "tiny cube not recorded as no_grasp: $(cat "$res")"
 grep -q '"index":1,' "$res" || fail "cube missing from the results"
+# the cube (10 mm box, read as metres: 1 m) either has a valid grasp or says why not: a
+# status of ok only with a valid best candidate
+cube=$(grep '"index":1,' "$res")
+if echo "$cube" | grep -q '"status":"ok"'; then
+  echo "$cube" | grep -q '"valid":true' || fail "ok without a valid best candidate: $cube"
+else
+  echo "$cube" | grep -qE '"status":"(invalid|no_grasp)"' || fail "the cube's status: $cube"
+fi
+grep -qE "batch: [0-9]+ valid, [0-9]+ invalid, [0-9]+ without a grasp, [0-9]+ failed" "$out/stdout" || fail "no counts: $(cat "$out/stdout")"
 [ -s "$out/b/objects/001_cube/report.json" ] || fail "no per-object report"
 
 # a rerun does nothing; --retry-failed reruns exactly the two failures
