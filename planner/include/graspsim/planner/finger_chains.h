@@ -17,11 +17,12 @@ namespace gs {
 // DIP 0.83 (2/3 of PIP); thumb CMC flexion 0.5, MCP 1, IP 1.2 (80/55 deg ranges, slowed).
 // A finger's DIP stops once it is max_dip_over_pip times its PIP flexion: a person's DIP follows
 // the PIP (the deep flexor crosses both; DIP/PIP 0.3-1.1 in flexed fingers, REFERENCE.md s8),
-// so a finger whose middle phalanx touches first does not go on curling only its tip.
+// so a finger whose middle phalanx touches first does not go on curling only its tip (1.0: inside
+// the validity check's 1.1 with room for a start posture's own ratio).
 struct ClosingCoupling {
   double finger_mcp = 1.0, finger_pip = 1.25, finger_dip = 0.83;
   double thumb_cmc = 0.5, thumb_mcp = 1.0, thumb_ip = 1.2;
-  double max_dip_over_pip = 1.1;
+  double max_dip_over_pip = 1.0;
 };
 
 // a finger's flexion joints (model joint indices, in chain order) with their ratios
