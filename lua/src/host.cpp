@@ -284,6 +284,12 @@ int run_cli(int argc, char** argv) {
   if (command == "--help" || command == "-h") command = "help";
   std::vector<std::string> rest;
   if (words.size() > 1) rest.assign(words.begin() + 1, words.end());
+  // graspsim run --help (or -h) is graspsim help run (the other commands answer --help with
+  // their usage themselves; graspsim run SCRIPT.lua --help passes --help to the script)
+  if (command == "run" && !rest.empty() && (rest[0] == "--help" || rest[0] == "-h")) {
+    rest = {command};
+    command = "help";
+  }
 
   try {
     std::string data_dir = find_data_dir();

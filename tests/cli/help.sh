@@ -26,6 +26,12 @@ grep -q "^usage: graspsim help \[COMMAND\]" "$out/help_help.txt" || fail "help h
 "$exe" help run >"$out/help_run.txt" || fail "help run: exit $?"
 grep -q "^usage: graspsim run SCRIPT.lua" "$out/help_run.txt" || fail "help run: $(cat "$out/help_run.txt")"
 
+# run --help (and -h) is run's help, not a script named --help
+for flag in --help -h; do
+  "$exe" run "$flag" >"$out/run_help.txt" 2>&1 || fail "run $flag: exit $?: $(cat "$out/run_help.txt")"
+  cmp -s "$out/help_run.txt" "$out/run_help.txt" || fail "run $flag differs from help run: $(cat "$out/run_help.txt")"
+done
+
 "$exe" help nope >"$out/stdout" 2>"$out/stderr"
 rc=$?
 [ "$rc" -eq 2 ] || fail "help nope: exit $rc, expected 2"
