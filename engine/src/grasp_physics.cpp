@@ -1066,6 +1066,7 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   if (options.weakest_direction && !qc.empty()) {
     QualityOptions qo = options.quality;
     qo.mu = res.friction;
+    qo.torsional = options.torsional_friction;  // the same soft-finger contact as the skin's
     qo.com = com_W;
     double L = 0.0;
     for (const auto& v : object.vertices) L = std::max(L, (X_WO * v - com_W).norm());

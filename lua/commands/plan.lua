@@ -5,7 +5,7 @@
 --               [--hold full|gravity|none] [--hold-top N] [--side right|left] [--preset NAME]
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
 --               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
---               [--near X,Y,Z --radius R] [--grip N]
+--               [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M]
 -- The automatic level of the thesis (Table 3.1): the best-matching hand shape from the
 -- database, its alignments grouped into K candidates (default 4), the upper body reaching each
 -- wrist pose (unreachable or awkward postures are rejected), fingertip refinement, closing the
@@ -20,7 +20,9 @@
 -- held where the hold test ran, finger postures a person makes; else it is invalid, with reasons.
 -- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only. --grip N:
 -- the hold test's grip, the total normal force the fingers press with (default 6% of the
--- person's maximum grip: 32 N for a man, 19 N for a woman).
+-- person's maximum grip: 32 N for a man, 19 N for a woman). --friction MU and --torsional-friction
+-- M (soft-finger, default 0.002 m) are the hand-object pair's, used by the quality and the hold
+-- test alike.
 -- Exit: 0 with at least one valid grasp, 1 when none is valid (the report says why), 2 for bad
 -- input (missing or malformed mesh, bad option).
 local args = require "graspsim.args"
@@ -29,13 +31,13 @@ local pipeline = require "graspsim.pipeline"
 local usage = "graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K] " ..
   "[--count N] [--shapes N] [--kinds LIST] [--no-refine] [--hold full|gravity|none] [--hold-top N] " ..
   "[--side right|left] [--preset NAME] [--stature M] [--density KG_M3] [--mass KG] [--friction MU] " ..
-  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R] [--grip N]"
+  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M]"
 local opt, rest = args.parse({...}, {
   out = "string", units = "string", scale = "number", seed = "integer", k = "integer",
   count = "integer", shapes = "integer", kinds = "string", no_refine = "flag", hold = "string",
   hold_top = "integer", side = "string", preset = "string", stature = "number", density = "number",
   mass = "number", friction = "number", size = "integer", no_images = "flag", quiet = "flag",
-  body = "string", db = "string", workers = "integer", near = "string", radius = "number", grip = "number",
+  body = "string", db = "string", workers = "integer", near = "string", radius = "number", grip = "number", torsional_friction = "number",
 }, usage)
 if #rest > 1 then graspsim.usage_error("expected at most one mesh file, got " .. #rest .. "\nusage: " .. usage) end
 
@@ -53,6 +55,8 @@ check(opt.side == nil or opt.side == "right" or opt.side == "left", ("--side: '%
 check(opt.stature == nil or (opt.stature >= 1.2 and opt.stature <= 2.2), ("--stature must be 1.2..2.2 m, got %s"):format(tostring(opt.stature)))
 check(opt.density == nil or opt.density > 0, ("--density must be > 0, got %s"):format(tostring(opt.density)))
 check(opt.mass == nil or opt.mass > 0, ("--mass must be > 0, got %s"):format(tostring(opt.mass)))
+check(opt.torsional_friction == nil or (opt.torsional_friction >= 0 and opt.torsional_friction <= 0.05),
+  ("--torsional-friction must be 0..0.05 m, got %s"):format(tostring(opt.torsional_friction)))
 check(opt.friction == nil or opt.friction >= 0, ("--friction must be >= 0, got %s"):format(tostring(opt.friction)))
 check(opt.workers == nil or (opt.workers >= 1 and opt.workers <= 64), ("--workers must be 1..64, got %s"):format(tostring(opt.workers)))
 check(opt.size == nil or (opt.size >= 64 and opt.size <= 2048), ("--size must be 64..2048 px, got %s"):format(tostring(opt.size)))
@@ -97,7 +101,8 @@ local ok_setup, ctx = pcall(pipeline.setup, { side = opt.side, preset = opt.pres
 if not ok_setup then input_error(tostring(ctx)) end
 
 local object, oerr
-local object_opts = { units = opt.units, scale = opt.scale, density = opt.density, mass = opt.mass, friction = opt.friction }
+local object_opts = { units = opt.units, scale = opt.scale, density = opt.density, mass = opt.mass, friction = opt.friction,
+  torsional_friction = opt.torsional_friction }
 if rest[1] then
   object, oerr = pipeline.object(ctx, rest[1], object_opts)
 else

@@ -87,6 +87,10 @@ M.object_defaults = {
   -- as that product: the hold test's gravity outcomes are chaotic in it (0.64 and 0.8 x 0.8,
   -- 1e-16 apart, hold the YCB mug's best wrap in 4 and in 6 of 6 directions; docs/validity.md)
   friction = 0.8 * 0.8,
+  -- the soft-finger coefficient of the pair (m): a contact resists a twist about its normal up
+  -- to this x its normal force, in the quality (its soft-finger wrenches) and in the hold test
+  -- (bullet's spinning friction): 2 mm, the hold test's skin (docs/physics.md)
+  torsional_friction = 0.002,
 }
 
 -- source: a file path or a graspsim Mesh. -> object {mesh, info, name, path, X_WO, warnings,
@@ -131,7 +135,8 @@ function M.object(ctx, source, opts)
   local X_WO = la.translation(la.sub(p_WC, info.centroid))
   local name = o.name or (path and path:match("([^/]+)$") or info.name)
   return { mesh = mesh, info = info, name = name, path = path, X_WO = X_WO, warnings = warnings,
-           density = o.density, mass = o.mass or nil, friction = o.friction, form = M.object_form(info) }
+           density = o.density, mass = o.mass or nil, friction = o.friction, torsional_friction = o.torsional_friction,
+           form = M.object_form(info) }
 end
 
 -- the object's form and grasped size from its bounding box extents e1 <= e2 <= e3 (the mesh
@@ -492,8 +497,8 @@ function M.close(ctx, object, cand, opts)
   return closed
 end
 
--- mu false: the object's friction (M.object_defaults.friction)
-M.quality_defaults = { mu = false, edges = 8 }
+-- mu, torsional false: the object's friction and soft-finger coefficient (M.object_defaults)
+M.quality_defaults = { mu = false, torsional = false, edges = 8 }
 
 -- contacts: the closed contacts (default) or an array of {p, n} in the object frame.
 -- -> cand.quality = {status, epsilon, force_closure, weakest_direction, contacts, seconds}
@@ -512,12 +517,14 @@ function M.quality(ctx, object, cand, contacts, opts)
     r = { status = "degenerate", epsilon = 0, signed_distance = 0, force_closure = false,
           weakest_direction = graspsim.json_null, message = "no contacts" }
   else
-    r = graspsim.quality.grasp(list, { object = object.mesh, mu = o.mu or object.friction, edges = o.edges })
+    r = graspsim.quality.grasp(list, { object = object.mesh, mu = o.mu or object.friction, edges = o.edges,
+      torsional = o.torsional or object.torsional_friction })
   end
   cand.quality = { status = r.status, epsilon = r.epsilon, signed_distance = r.signed_distance,
                    force_closure = r.force_closure, weakest_direction = r.weakest_direction,
                    message = r.message, contacts = #list, contacts_without_normal = skipped,
-                   mu = o.mu or object.friction, seconds = clock() - t0 }
+                   mu = o.mu or object.friction, torsional = o.torsional or object.torsional_friction,
+                   seconds = clock() - t0 }
   if r.status == "failed" then
     cand.reasons[#cand.reasons + 1] = "quality computation failed: " .. tostring(r.message)
     cand.failed = true
@@ -589,10 +596,12 @@ function M.hold(ctx, object, cand, opts)
     local thumb = touch.thumb and 0.5 * grip or 0
     local h = graspsim.physics.hold(ctx.hand, object.mesh, cand.q, {
       pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction, hand_friction = 1.0,
+      torsional_friction = object.torsional_friction,
       squeeze_force = (grip - thumb) / math.max(fingers, 1), thumb_squeeze_force = thumb,
       gravity_tests = true, force_ramps = full, torque_ramps = full, weakest_direction = full })
     cand.hold = hold_summary(h, clock() - t0)
     cand.hold.grip_effort = grip
+    cand.hold.torsional_friction = object.torsional_friction
   end
   cand.times.hold = cand.hold.seconds
   return cand.hold
@@ -1290,12 +1299,13 @@ function M.candidate_record(ctx, cand)
     penetration_mm = v.penetration and round(v.penetration * 1000, 3) or null,
     deepest_collider = v.deepest or null,
     quality = { status = q.status or null, epsilon = q.epsilon and round(q.epsilon, 8) or null,
-                force_closure = q.force_closure == nil and null or q.force_closure, mu = q.mu or null },
+                force_closure = q.force_closure == nil and null or q.force_closure, mu = q.mu or null,
+                torsional_m = q.torsional or null },
     hold = { status = h.status or null, reason = h.reason or null, gravity_held = h.gravity_held or null,
              holds_gravity_all = h.holds_gravity_all == nil and null or h.holds_gravity_all,
              gravity = h.gravity or null, settled = h.settled == nil and null or h.settled,
              min_force_held_N = h.min_force_held or null, min_torque_held_Nm = h.min_torque_held or null,
-             mass_kg = h.mass or null, friction = h.friction or null,
+             mass_kg = h.mass or null, friction = h.friction or null, torsional_friction_m = h.torsional_friction or null,
              grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
              grip_force_N = h.grip_force and round(h.grip_force, 3) or null },
     times_ms = times,

@@ -72,10 +72,11 @@ void quality_push_result(lua_State* L, const QualityResult& r) {
 int l_quality_grasp(lua_State* L) {
   return guarded(L, [&] {
     const std::vector<Contact> contacts = quality_check_contacts(L, 1);
-    check_options(L, 2, {"mu", "edges", "com", "torque_scale", "planar", "volume", "object"});
+    check_options(L, 2, {"mu", "edges", "torsional", "com", "torque_scale", "planar", "volume", "object"});
     QualityOptions o;
     o.mu = opt_number(L, 2, "mu", o.mu);
     o.edges = static_cast<int>(opt_integer(L, 2, "edges", o.edges));
+    o.torsional = opt_number(L, 2, "torsional", o.torsional);
     if (has_option(L, 2, "com")) o.com = opt_vec3(L, 2, "com", Eigen::Vector3d::Zero());
     if (has_option(L, 2, "torque_scale")) o.torque_scale = opt_number(L, 2, "torque_scale", 1.0);
     o.planar = opt_boolean(L, 2, "planar", false);

@@ -220,8 +220,10 @@ GraspWrenches grasp_wrenches(const std::vector<Contact>& contacts,
     }
     return out;
   }
+  if (!std::isfinite(options.torsional) || options.torsional < 0.0)
+    throw InputError("torsional: soft-finger coefficient must be finite and >= 0 (m), got " + num(options.torsional));
   const int m = options.edges;
-  out.wrenches.reserve(static_cast<std::size_t>(m) * contacts.size());
+  out.wrenches.reserve(static_cast<std::size_t>(m + 2) * contacts.size());
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Eigen::Vector3d& n = normals[i];
     // the coordinate axis least aligned with n (first on ties)
@@ -238,6 +240,14 @@ GraspWrenches grasp_wrenches(const std::vector<Contact>& contacts,
       w.head<3>() = f;
       w.tail<3>() = r.cross(f) * invL;
       out.wrenches.push_back(w);
+    }
+    if (options.torsional > 0.0) {
+      for (int sgn : {1, -1}) {
+        Eigen::VectorXd w(6);
+        w.head<3>() = n;
+        w.tail<3>() = (r.cross(n) + (sgn * options.torsional) * n) * invL;
+        out.wrenches.push_back(w);
+      }
     }
   }
   return out;

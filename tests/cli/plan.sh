@@ -38,6 +38,7 @@ assert(c.status == "ok" or c.status == "awkward", "candidate 1 is " .. tostring(
 assert(c.valid == true and #c.reasons == 0, "candidate 1 is not valid: " .. table.concat(c.reasons, "; "))
 assert(c.quality.force_closure == true and c.penetration_mm <= 1.0 and c.hold.gravity_held == 6, "validity figures")
 assert(c.quality.mu == c.hold.friction, ("two frictions: quality %s, hold %s"):format(c.quality.mu, c.hold.friction))
+assert(c.quality.torsional_m == c.hold.torsional_friction_m and c.quality.torsional_m > 0, "two soft-finger coefficients")
 assert(type(c.contacts_per_part) == "table" and c.contacts_per_part.palm >= 1, "contacts per part")
 assert(#r.hand_shapes_tried >= 1 and r.hand_shapes_tried[1].why, "the shapes tried")
 -- every candidate that is not ok says why

@@ -552,3 +552,34 @@ TEST(QualityInput, BadInputThrowsNamingTheValue) {
 
 }  // namespace
 }  // namespace gs
+
+namespace gs {
+namespace {
+
+// two antipodal fingertips on a ball: with point contacts nothing resists a twist about the
+// line through them, so the grasp is no force closure; soft fingers resist it, and the larger
+// their torsional coefficient, the better the grasp
+TEST(QualitySoftFinger, TorsionalFrictionClosesAnAntipodalPinch) {
+  std::vector<Contact> c(2);
+  c[0].p = Eigen::Vector3d(0.03, 0, 0);
+  c[0].n = Eigen::Vector3d(-1, 0, 0);
+  c[1].p = Eigen::Vector3d(-0.03, 0, 0);
+  c[1].n = Eigen::Vector3d(1, 0, 0);
+  QualityOptions o;
+  o.mu = 0.6;
+  o.com = Eigen::Vector3d::Zero();
+  o.torque_scale = 0.03;
+  const QualityResult point = grasp_quality(c, o);
+  EXPECT_FALSE(point.force_closure);
+  o.torsional = 0.002;
+  const QualityResult soft = grasp_quality(c, o);
+  EXPECT_TRUE(soft.force_closure);
+  EXPECT_GT(soft.epsilon, 0.0);
+  o.torsional = 0.004;
+  EXPECT_GT(grasp_quality(c, o).epsilon, soft.epsilon);
+  o.torsional = -1.0;
+  EXPECT_THROW(grasp_quality(c, o), InputError);
+}
+
+}  // namespace
+}  // namespace gs

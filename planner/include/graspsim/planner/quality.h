@@ -31,6 +31,11 @@ struct QualityOptions {
   // friction pyramid edges per contact in 3-D mode, 3 <= edges <= 1024 (planar mode always
   // uses the two cone edges and ignores this value).
   int edges = 8;
+  // soft-finger contacts (3-D mode): a contact also resists a torque about its normal up to
+  // torsional x its normal force (m, finite >= 0; 0: point contacts). Linearised as two more
+  // wrenches per contact, the unit normal force with +-torsional of torque about the normal
+  // (the physics' spinning friction is the same coefficient, engine/grasp_physics.h)
+  double torsional = 0.0;
   // centre of mass (torque reference point), metres. Default: the object's centroid when an
   // object is given (grasp_quality(..., object)), else the origin.
   std::optional<Eigen::Vector3d> com;
