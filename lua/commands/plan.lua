@@ -20,7 +20,7 @@
 -- held where the hold test ran, finger postures a person makes; else it is invalid, with reasons.
 -- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only. --grip N:
 -- the hold test's grip, the total normal force the fingers press with (default 6% of the
--- person's maximum grip: 32 N for a man, 19 N for a woman). --friction MU and --torsional-friction
+-- person's maximum grip for power grasps, 32 N for a man, 19 N for a woman; 1.5% for precision). --friction MU and --torsional-friction
 -- M (soft-finger, default 0.002 m) are the hand-object pair's, used by the quality and the hold
 -- test alike.
 -- Exit: 0 with at least one valid grasp, 1 when none is valid (the report says why), 2 for bad

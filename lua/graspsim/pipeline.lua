@@ -548,13 +548,19 @@ M.hold_defaults = {
   -- grasps of 0, 16 and 32 N (docs/validity.md)
   grip = false,
   grip_fraction = 0.06,
+  -- precision grasps squeeze lighter (the fingertips press the object, not the palm): 1.5%,
+  -- 8 N for a man; on bench/validity.lua 15 of 32 objects valid, 13 with 3%, 14 with 6%
+  -- (squeezed pinches are thrown out, docs/physics.md)
+  precision_grip_fraction = 0.015,
 }
 
--- the grip (N) of the hold test for the person of ctx (opts: M.hold_defaults)
-function M.grip(ctx, opts)
+-- the grip (N) of the hold test for the person of ctx and a grasp of `kind` (opts:
+-- M.hold_defaults)
+function M.grip(ctx, kind, opts)
   local o = options(opts, M.hold_defaults, "pipeline.grip")
   if o.grip then return o.grip end
-  return o.grip_fraction * M.max_grip[ctx.preset:match("^female") and "female" or "male"]
+  local fraction = kind == "precision" and o.precision_grip_fraction or o.grip_fraction
+  return fraction * M.max_grip[ctx.preset:match("^female") and "female" or "male"]
 end
 
 local function hold_summary(h, seconds)
@@ -582,7 +588,7 @@ function M.hold(ctx, object, cand, opts)
       error(("pipeline.hold: tests must be full, gravity or none, got '%s'"):format(tostring(o.tests)), 2)
     end
     local full = o.tests == "full"
-    local grip = M.grip(ctx, o)
+    local grip = M.grip(ctx, cand.kind, o)
     if type(grip) ~= "number" or grip < 0 or grip ~= grip then
       error(("pipeline.hold: grip must be a number >= 0 (N), got %s"):format(tostring(grip)), 2)
     end
