@@ -11,7 +11,7 @@ TEST(LuaHand, PresetsJointsByNameAndIndexAndFk) {
     assert(math.abs(p.length - 0.210) < 1e-12)
     local h = assert(graspsim.hand.load{ preset = "female5" })
     local info = h:info()
-    assert(info.num_joints == 25 and info.side == "right" and info.num_samples == 24)
+    assert(info.num_joints == 25 and info.side == "right" and info.num_samples == 26)
     local joints = h:joints()
     assert(joints[8].name == "Q8" and joints[8].label == "index_pip_flexion")
     assert(math.abs(joints[8].upper - math.rad(100)) < 1e-12)

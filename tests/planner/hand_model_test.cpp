@@ -124,7 +124,8 @@ TEST(HandModel, AnthropometryRescalesEverythingAndKeepsProportions) {
 
 TEST(HandModel, GeometrySensorsAndSamples) {
   const HandModel m = load_hand_model();
-  EXPECT_EQ(m.samples.size(), 24u);  // as the thesis used
+  // the thesis's 24 palmar samples and two on the radial side of the index (lateral pinch)
+  EXPECT_EQ(m.samples.size(), 26u);
   for (const HandSample& s : m.samples) EXPECT_NEAR(s.n_L.norm(), 1.0, 1e-12) << s.name;
   // a collider on every phalanx (links with length) and a palm that arches: prisms on the
   // ring and little carpometacarpal links
