@@ -1,7 +1,7 @@
 -- summary: close the hand on an object in Bullet and measure how much disturbance the grasp holds
 --
 -- graspsim hold MESH [--grasp NAME] [--pose x,y,z,roll,pitch,yaw | --approach dx,dy,dz [--roll DEG]]
---                    [--scale S] [--fingers thumb,index,...] [--density KG_M3 | --mass KG]
+--                    [--units m|cm|mm|in] [--scale S] [--fingers thumb,index,...] [--density KG_M3 | --mass KG]
 --                    [--friction MU] [--out DIR] [--size PX]
 -- The object sits at the origin. --grasp names the start posture ("open", the default: fingers
 -- extended, thumb in opposition; or any posture of the hand model, e.g. "pinch"). The wrist pose
@@ -11,9 +11,9 @@
 -- contacts in red with their normals).
 local args = require "graspsim.args"
 local usage = "graspsim hold MESH [--grasp NAME] [--pose x,y,z,roll,pitch,yaw | --approach dx,dy,dz [--roll DEG]] " ..
-  "[--scale S] [--fingers LIST] [--density KG_M3 | --mass KG] [--friction MU] [--out DIR] [--size PX]"
+  "[--units m|cm|mm|in] [--scale S] [--fingers LIST] [--density KG_M3 | --mass KG] [--friction MU] [--out DIR] [--size PX]"
 local opt, rest = args.parse({...}, {
-  grasp = "string", pose = "string", approach = "string", roll = "number", scale = "number",
+  grasp = "string", pose = "string", approach = "string", roll = "number", units = "string", scale = "number",
   fingers = "string", density = "number", mass = "number", friction = "number", out = "string",
   size = "integer",
 }, usage)
@@ -31,7 +31,11 @@ local function numbers(s, n, what)
 end
 
 local deg = math.pi / 180
-local mesh, err = graspsim.mesh.load(rest[1], { scale = opt.scale })
+local pipeline_units = require("graspsim.pipeline").units
+if opt.units ~= nil and not pipeline_units[opt.units] then
+  graspsim.usage_error(("--units: '%s' is not one of m, cm, mm, in"):format(tostring(opt.units)))
+end
+local mesh, err = graspsim.mesh.load(rest[1], { scale = pipeline_units[opt.units or "m"] * (opt.scale or 1.0) })
 if not mesh then graspsim.usage_error(err) end
 local hand = assert(graspsim.hand.load{})
 local q0

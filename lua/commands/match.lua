@@ -1,6 +1,6 @@
 -- summary: rank the grasp database on a mesh, align and group the hand poses, render each group
 --
--- graspsim match MESH [--scale S] [--out DIR] [--count N | --density PER_M2] [--seed N]
+-- graspsim match MESH [--units m|cm|mm|in] [--scale S] [--out DIR] [--count N | --density PER_M2] [--seed N]
 --                [--grasp NAME] [--k K] [--threshold M] [--epsilon M] [--db FILE]
 --                [--side right|left] [--preset NAME] [--size PX]
 -- Samples the object (Osada), ranks every grasp of the database (thesis Eq. 4.2-4.3), aligns
@@ -10,16 +10,20 @@
 -- palm normal, finger direction, in the object frame), the hand shape, group size and fit
 -- error. Writes DIR/group_<i>.png per group and DIR/groups.png (contact sheet).
 local args = require "graspsim.args"
-local usage = "graspsim match MESH [--scale S] [--out DIR] [--count N | --density PER_M2] [--seed N] " ..
+local usage = "graspsim match MESH [--units m|cm|mm|in] [--scale S] [--out DIR] [--count N | --density PER_M2] [--seed N] " ..
   "[--grasp NAME] [--k K] [--threshold M] [--epsilon M] [--db FILE] [--side right|left] [--preset NAME] [--size PX]"
 local opt, rest = args.parse({...}, {
-  scale = "number", out = "string", count = "integer", density = "number", seed = "integer",
+  units = "string", scale = "number", out = "string", count = "integer", density = "number", seed = "integer",
   grasp = "string", k = "integer", threshold = "number", epsilon = "number", db = "string",
   side = "string", preset = "string", size = "integer",
 }, usage)
 if #rest ~= 1 then graspsim.usage_error("expected one mesh file\nusage: " .. usage) end
 
-local mesh, merr = graspsim.mesh.load(rest[1], { scale = opt.scale or 1.0 })
+local pipeline_units = require("graspsim.pipeline").units
+if opt.units ~= nil and not pipeline_units[opt.units] then
+  graspsim.usage_error(("--units: '%s' is not one of m, cm, mm, in"):format(tostring(opt.units)))
+end
+local mesh, merr = graspsim.mesh.load(rest[1], { scale = pipeline_units[opt.units or "m"] * (opt.scale or 1.0) })
 if not mesh then graspsim.usage_error(merr) end
 local hand, herr = graspsim.hand.load{ side = opt.side or "right", preset = opt.preset }
 if not hand then graspsim.usage_error(herr) end
