@@ -1,5 +1,5 @@
 // graspsim: the command-line program. All of it lives in the Lua host (lua/src/host.cpp):
-//   graspsim run SCRIPT.lua [args...]   run a script with the graspsim Lua API
+//   graspsim run [--timeout S] SCRIPT.lua [args...]   run a script with the graspsim Lua API
 //   graspsim <command> [args...]        run lua/commands/<command>.lua
 //   graspsim help [command]             list the commands / show one command's help
 // exit codes: 0 ok, 1 script error, 2 usage or bad input.

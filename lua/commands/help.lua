@@ -7,12 +7,14 @@
 local gs = graspsim
 
 local RUN_HELP = [[
-usage: graspsim run SCRIPT.lua [args...]
+usage: graspsim run [--timeout SECONDS] SCRIPT.lua [args...]
 
 Runs a Lua 5.4 script with the graspsim API (the global table `graspsim`; see docs/lua_api.md).
 The script gets its arguments in the global table `arg` (arg[0] = SCRIPT.lua, arg[1..n] = args)
 and as `...`. SCRIPT.lua may be "-" to read the script from standard input. Modules are found
-with require "graspsim.<name>" in <data dir>/lua/.
+with require "graspsim.<name>" in <data dir>/lua/. --timeout SECONDS stops the script once it has
+run that long (wall time): an error in its Lua code (exit 1), and the process ends 2 s later
+whatever the script does (a script that catches the error, a long call into the planner).
 
 exit codes: 0 ok (or the integer the script's main chunk returns, or os.exit(n)),
             1 script error (message file:line and a stack traceback on stderr),

@@ -4,10 +4,14 @@
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
 #include <graspsim/planner/error.h>
+#include <graspsim/planner/format.h>
 
 #include <lua.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -15,6 +19,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace gs::lua {
@@ -88,7 +93,7 @@ std::string command_list_text(const std::string& data_dir) {
     return "  " + name + std::string(width - name.size() + 3, ' ') + summary + "\n";
   };
   std::string out = "commands:\n";
-  out += row("run", "run a Lua script with the graspsim API: graspsim run SCRIPT.lua [args...]");
+  out += row("run", "run a Lua script with the graspsim API: graspsim run [--timeout S] SCRIPT.lua [args...]");
   for (const auto& c : cmds) {
     if (c.name != "run") out += row(c.name, c.summary);
   }
@@ -190,6 +195,40 @@ Host::Host(std::string data_dir, std::string executable) : data_dir_(std::move(d
 
 Host::~Host() {
   if (L_ != nullptr) lua_close(L_);
+}
+
+namespace {
+
+// the deadline of the running script (set_timeout), steady clock seconds; 0 = none
+std::atomic<double> g_deadline{0.0};
+std::atomic<double> g_timeout{0.0};
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void timeout_hook(lua_State* L, lua_Debug*) {
+  const double deadline = g_deadline.load();
+  if (deadline > 0.0 && steady_seconds() > deadline) {
+    luaL_error(L, "graspsim: the script ran longer than --timeout %f s and was stopped", g_timeout.load());
+  }
+}
+
+}  // namespace
+
+void Host::set_timeout(double seconds) {
+  if (!std::isfinite(seconds) || !(seconds > 0.0))
+    throw gs::InputError("--timeout must be a finite number of seconds > 0, got " + gs::format_number(seconds));
+  g_timeout = seconds;
+  g_deadline = steady_seconds() + seconds;
+  lua_sethook(L_, timeout_hook, LUA_MASKCOUNT, 10000);
+  // the watchdog: whatever the script does, the process ends 2 s after the limit
+  std::thread([seconds] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds + 2.0));
+    std::fprintf(stderr, "graspsim: the script ran longer than --timeout %g s and did not stop; ended\n", seconds);
+    std::fflush(stderr);
+    std::_Exit(kExitScriptError);
+  }).detach();
 }
 
 int Host::run_file(const std::string& path, const std::vector<std::string>& args,
@@ -296,11 +335,27 @@ int run_cli(int argc, char** argv) {
     std::string report;
     int code = kExitOk;
     if (command == "run") {
+      // run's own options come before the script: --timeout SECONDS
+      double timeout = 0.0;
+      while (!rest.empty() && rest[0] == "--timeout") {
+        if (rest.size() < 2) {
+          std::fprintf(stderr, "graspsim: --timeout needs a number of seconds\n");
+          return kExitUsage;
+        }
+        char* end = nullptr;
+        timeout = std::strtod(rest[1].c_str(), &end);
+        if (end == rest[1].c_str() || *end != '\0' || !std::isfinite(timeout) || !(timeout > 0.0)) {
+          std::fprintf(stderr, "graspsim: --timeout must be a number of seconds > 0, got '%s'\n", rest[1].c_str());
+          return kExitUsage;
+        }
+        rest.erase(rest.begin(), rest.begin() + 2);
+      }
       if (rest.empty()) {
-        std::fprintf(stderr, "graspsim: usage: graspsim run SCRIPT.lua [args...]\n");
+        std::fprintf(stderr, "graspsim: usage: graspsim run [--timeout SECONDS] SCRIPT.lua [args...]\n");
         return kExitUsage;
       }
       Host host(data_dir);
+      if (timeout > 0.0) host.set_timeout(timeout);
       std::string script = rest[0];
       std::vector<std::string> args(rest.begin() + 1, rest.end());
       code = host.run_file(script, args, &report, {argv0, "run"});

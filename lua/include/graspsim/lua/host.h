@@ -72,6 +72,13 @@ class Host {
   int run_file(const std::string& path, const std::vector<std::string>& args,
                std::string* report, const std::vector<std::string>& pre_args = {});
 
+  // stops the scripts this host runs once they have run for `seconds` (wall time, > 0,
+  // finite): an instruction-count hook raises "... ran longer than ..." in the Lua code every
+  // 10,000 instructions past the limit (a script error, exit 1), and a watchdog ends the whole
+  // process with exit 1 two seconds later (a script that catches the error, or a C++ call that
+  // does not return). Throws InputError for a bad value.
+  void set_timeout(double seconds);
+
   // runs Lua source `code` as chunk `chunkname` (shown in messages, e.g. "test.lua"), like
   // run_file (arg[0] = chunkname).
   int run_string(std::string_view code, const std::string& chunkname,
