@@ -234,17 +234,23 @@ end
 -- at its limits: thesis Fig. 4.7 right). -> a new align result with the kept alignments
 function M.reach_filter(ctx, object, aligned, min_cos)
   local p_S = M.shoulder_position(ctx)
-  local kept = {}
-  for _, a in ipairs(aligned.alignments) do
+  return M.filter_alignments(aligned, function(a)
     local X_WH = la.mul(object.X_WO, a.pose)
     local reach = la.sub(la.position(X_WH), p_S)
-    local c = la.dot(la.axis(X_WH, 1), reach) / math.max(la.norm(reach), 1e-9)
-    if c >= min_cos then kept[#kept + 1] = a end
+    return la.dot(la.axis(X_WH, 1), reach) / math.max(la.norm(reach), 1e-9) >= min_cos
+  end, "rejected_reach")
+end
+
+-- a new align result with the alignments keep(a) accepts; its field `counter` counts the others
+function M.filter_alignments(aligned, keep, counter)
+  local kept = {}
+  for _, a in ipairs(aligned.alignments) do
+    if keep(a) then kept[#kept + 1] = a end
   end
   local r = {}
   for k, v in pairs(aligned) do r[k] = v end
   r.alignments = kept
-  r.rejected_reach = #aligned.alignments - #kept
+  r[counter] = #aligned.alignments - #kept
   return r
 end
 
@@ -931,15 +937,8 @@ local function near_filter(ctx, aligned, near, radius)
   local c_H = { 0, 0, 0 }
   for _, smp in ipairs(samples) do c_H = la.add(c_H, smp.p) end
   c_H = la.scale(c_H, 1 / #samples)
-  local kept = {}
-  for _, a in ipairs(aligned.alignments) do
-    if la.distance(la.apply(a.pose, c_H), near) <= radius then kept[#kept + 1] = a end
-  end
-  local r = {}
-  for k, v in pairs(aligned) do r[k] = v end
-  r.alignments = kept
-  r.rejected_region = #aligned.alignments - #kept
-  return r
+  return M.filter_alignments(aligned, function(a) return la.distance(la.apply(a.pose, c_H), near) <= radius end,
+    "rejected_region")
 end
 
 -- -> plan {match, aligned = {per tried shape}, tried = {per shape: why kept or dropped},
