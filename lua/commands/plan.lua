@@ -6,25 +6,28 @@
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
 --               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
 --               [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M]
--- The automatic level of the thesis (Table 3.1): the best-matching hand shape from the
--- database, its alignments grouped into K candidates (default 4), the upper body reaching each
--- wrist pose (unreachable or awkward postures are rejected), fingertip refinement, closing the
--- hand, the Ferrari-Canny quality and the physics hold test. Without MESH it plans on a built-in
--- object (a tool handle: a cylinder 40 mm across and 140 mm long, upright). The object's centre of mass is put in front of the grasping
--- shoulder. Writes into DIR (default out/plan): report.json, report.html (open it in a browser),
--- candidate_<rank>.png (upper body and hand) and candidates.png; all or nothing.
--- Prints a summary table; progress goes to stderr (--quiet silences it).
+-- The automatic level of the thesis (Table 3.1): up to four hand shapes of the database that
+-- fit the object (power first), their alignments grouped, the upper body reaching each wrist
+-- pose (unreachable poses rejected, awkward ones ranked down), fingertip refinement, the palm
+-- seated on the surface, the fingers closed, the Ferrari-Canny quality, the validity check and
+-- the physics hold test on the valid candidates, best first, until one holds. Without MESH it
+-- plans on a built-in object (a tool handle: a cylinder 40 mm across and 140 mm long, upright).
+-- The object's centre of mass is put in front of the grasping shoulder. Writes into DIR
+-- (default out/plan): report.json, report.html (open it in a browser), candidate_<rank>.png
+-- (upper body and hand) and candidates.png; all or nothing. Prints a summary table; progress
+-- goes to stderr (--quiet silences it).
 -- --k K: the candidates reported (default 4; 0: automatic, one per pool of alignment groups).
 -- A candidate is ok only when it is a valid grasp: force closure, no hand collider deeper than
 -- 1 mm in the object, the parts of the hand its shape needs touching, all 6 gravity directions
--- held where the hold test ran, finger postures a person makes; else it is invalid, with reasons.
--- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only. --grip N:
--- the hold test's grip, the total normal force the fingers press with (default 6% of the
--- person's maximum grip for power grasps, 32 N for a man, 19 N for a woman; 1.5% for precision). --friction MU and --torsional-friction
--- M (soft-finger, default 0.002 m) are the hand-object pair's, used by the quality and the hold
--- test alike.
+-- held where the hold test ran, finger postures a person makes; else it is invalid, with
+-- reasons (docs/validity.md).
+-- --near X,Y,Z --radius R (the mesh file's units, its frame) plans on that region only.
+-- --grip N: the hold test's grip, the total normal force the fingers press with (default 6% of
+-- the person's maximum grip for power grasps, 32 N for a man, 19 N for a woman; 1.5% for
+-- precision grasps). --friction MU and --torsional-friction M (soft-finger, default 0.002 m)
+-- are the hand-object pair's, used by the quality and the hold test alike.
 -- Exit: 0 with at least one valid grasp, 1 when none is valid (the report says why), 2 for bad
--- input (missing or malformed mesh, bad option).
+-- input (a missing, malformed or degenerate mesh, a bad option or output folder).
 local args = require "graspsim.args"
 local pipeline = require "graspsim.pipeline"
 
