@@ -1312,7 +1312,15 @@ function M.candidate_record(ctx, cand)
              min_force_held_N = h.min_force_held or null, min_torque_held_Nm = h.min_torque_held or null,
              mass_kg = h.mass or null, friction = h.friction or null, torsional_friction_m = h.torsional_friction or null,
              grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
-             grip_force_N = h.grip_force and round(h.grip_force, 3) or null },
+             grip_force_N = h.grip_force and round(h.grip_force, 3) or null,
+             -- the contacts after settling, with their normal forces (their sum is grip_force_N)
+             contacts = (function()
+               local t = {}
+               for _, c in ipairs(h.contacts or {}) do
+                 t[#t + 1] = { link = c.link_name, normal_force_N = round(c.normal_force, 4), p = vec_round(c.p, 6) }
+               end
+               return t
+             end)() },
     times_ms = times,
     image = cand.image or null, hand_image = cand.hand_image or null,
   }

@@ -39,6 +39,12 @@ assert(c.valid == true and #c.reasons == 0, "candidate 1 is not valid: " .. tabl
 assert(c.quality.force_closure == true and c.penetration_mm <= 1.0 and c.hold.gravity_held == 6, "validity figures")
 assert(c.quality.mu == c.hold.friction, ("two frictions: quality %s, hold %s"):format(c.quality.mu, c.hold.friction))
 assert(c.quality.torsional_m == c.hold.torsional_friction_m and c.quality.torsional_m > 0, "two soft-finger coefficients")
+-- the grip: the settled contacts' normal forces add up to grip_force_N
+local sum = 0
+for _, k in ipairs(c.hold.contacts) do sum = sum + k.normal_force_N end
+assert(#c.hold.contacts > 0 and math.abs(sum - c.hold.grip_force_N) < 1e-2 + 1e-3 * c.hold.grip_force_N,
+  ("grip %s N, contacts sum to %s N"):format(c.hold.grip_force_N, sum))
+assert(c.hold.grip_effort_N > 0, "grip effort")
 assert(type(c.contacts_per_part) == "table" and c.contacts_per_part.palm >= 1, "contacts per part")
 assert(#r.hand_shapes_tried >= 1 and r.hand_shapes_tried[1].why, "the shapes tried")
 -- every candidate that is not ok says why
