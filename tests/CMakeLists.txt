@@ -16,12 +16,16 @@ foreach(module planner engine lua)
   endif()
 endforeach()
 
-# scenario scripts in worlds/ run headless as test worlds
+# scenario scripts in worlds/ run headless as test worlds, in the sandbox (they may write their
+# output folder and read the shared meshes beside the repository; docs/sandbox.md)
 file(GLOB worlds CONFIGURE_DEPENDS "${GRASPSIM_SOURCE_DIR}/worlds/*.lua")
 foreach(w ${worlds})
   get_filename_component(wname ${w} NAME_WE)
+  set(wout ${CMAKE_BINARY_DIR}/test_out/worlds/${wname})
+  file(MAKE_DIRECTORY ${wout})
   add_test(NAME world.${wname}
-    COMMAND graspsim run ${w} --out ${CMAKE_BINARY_DIR}/test_out/worlds/${wname})
+    COMMAND graspsim run --sandbox --allow ${wout} --allow ${GRASPSIM_SOURCE_DIR}/../shared --timeout 300
+            ${w} --out ${wout})
 endforeach()
 
 # the examples of the three levels of user input (docs/tutorial.md) run as tests too

@@ -6,8 +6,8 @@
 -- prints the leading comment block of that command's file (like this one).
 local gs = graspsim
 
-local RUN_HELP = [[
-usage: graspsim run [--timeout SECONDS] SCRIPT.lua [args...]
+local RUN_HELP = [==[
+usage: graspsim run [--timeout SECONDS] [--sandbox [--allow DIR]... [--memory MB]] SCRIPT.lua [args...]
 
 Runs a Lua 5.4 script with the graspsim API (the global table `graspsim`; see docs/lua_api.md).
 The script gets its arguments in the global table `arg` (arg[0] = SCRIPT.lua, arg[1..n] = args)
@@ -15,10 +15,14 @@ and as `...`. SCRIPT.lua may be "-" to read the script from standard input. Modu
 with require "graspsim.<name>" in <data dir>/lua/. --timeout SECONDS stops the script once it has
 run that long (wall time): an error in its Lua code (exit 1), and the process ends 2 s later
 whatever the script does (a script that catches the error, a long call into the planner).
+--sandbox runs a scenario received from someone else: no programs (os.execute, io.popen,
+graspsim.process.spawn), no native code or binary chunks, no debug library, files only below
+the script's folder and the --allow folders (and the graspsim data folder, read only), at most
+--memory MB of Lua memory (default 1024); docs/sandbox.md says what it guarantees and what not.
 
 exit codes: 0 ok (or the integer the script's main chunk returns, or os.exit(n)),
             1 script error (message file:line and a stack traceback on stderr),
-            2 usage or bad input (script file missing, graspsim.usage_error(msg))]]
+            2 usage or bad input (script file missing, graspsim.usage_error(msg))]==]
 
 local function find_command(name)
   for _, c in ipairs(gs.commands()) do

@@ -216,6 +216,52 @@ void timeout_hook(lua_State* L, lua_Debug*) {
 
 }  // namespace
 
+void Host::enable_sandbox(const std::vector<std::string>& writable, const std::vector<std::string>& readable) {
+  lua_settop(L_, 0);
+  lua_getglobal(L_, "require");
+  lua_pushstring(L_, "graspsim.sandbox");
+  if (lua_pcall(L_, 1, 1, 0) != LUA_OK) throw std::runtime_error(std::string("sandbox: ") + lua_tostring(L_, -1));
+  lua_getfield(L_, -1, "apply");
+  lua_createtable(L_, 0, 2);
+  auto push_list = [&](const std::vector<std::string>& v, const char* key) {
+    lua_createtable(L_, static_cast<int>(v.size()), 0);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      lua_pushstring(L_, v[i].c_str());
+      lua_rawseti(L_, -2, static_cast<lua_Integer>(i + 1));
+    }
+    lua_setfield(L_, -2, key);
+  };
+  push_list(writable, "writable");
+  push_list(readable, "readable");
+  if (lua_pcall(L_, 1, 0, 0) != LUA_OK) throw std::runtime_error(std::string("sandbox: ") + lua_tostring(L_, -1));
+  lua_settop(L_, 0);
+}
+
+struct Host::MemoryCap {
+  lua_Alloc alloc = nullptr;
+  void* ud = nullptr;
+  long long used = 0;  // bytes allocated since the cap was set (frees of older blocks lower it)
+  long long limit = 0;
+};
+
+void Host::set_memory_limit(std::size_t bytes) {
+  if (bytes == 0) throw gs::InputError("--memory must be > 0");
+  cap_ = std::make_unique<MemoryCap>();
+  cap_->alloc = lua_getallocf(L_, &cap_->ud);
+  cap_->limit = static_cast<long long>(bytes);
+  lua_setallocf(
+      L_,
+      [](void* ud, void* ptr, size_t osize, size_t nsize) -> void* {
+        auto* c = static_cast<MemoryCap*>(ud);
+        const long long old = ptr != nullptr ? static_cast<long long>(osize) : 0;
+        if (nsize > 0 && c->used - old + static_cast<long long>(nsize) > c->limit) return nullptr;
+        void* out = c->alloc(c->ud, ptr, osize, nsize);
+        if (nsize == 0 || out != nullptr) c->used += static_cast<long long>(nsize) - old;
+        return out;
+      },
+      cap_.get());
+}
+
 void Host::set_timeout(double seconds) {
   if (!std::isfinite(seconds) || !(seconds > 0.0))
     throw gs::InputError("--timeout must be a finite number of seconds > 0, got " + gs::format_number(seconds));
@@ -335,26 +381,60 @@ int run_cli(int argc, char** argv) {
     std::string report;
     int code = kExitOk;
     if (command == "run") {
-      // run's own options come before the script: --timeout SECONDS
-      double timeout = 0.0;
-      while (!rest.empty() && rest[0] == "--timeout") {
+      // run's own options come before the script: --timeout SECONDS, --sandbox, --allow DIR,
+      // --memory MB
+      double timeout = 0.0, memory_mb = 0.0;
+      bool sandbox = false;
+      std::vector<std::string> allow;
+      auto number = [&](const std::string& opt, const std::string& text, double* v) {
+        char* end = nullptr;
+        *v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(*v) || !(*v > 0.0)) {
+          std::fprintf(stderr, "graspsim: %s must be a number > 0, got '%s'\n", opt.c_str(), text.c_str());
+          return false;
+        }
+        return true;
+      };
+      while (!rest.empty() && (rest[0] == "--timeout" || rest[0] == "--sandbox" || rest[0] == "--allow" ||
+                               rest[0] == "--memory")) {
+        const std::string opt = rest[0];
+        if (opt == "--sandbox") {
+          sandbox = true;
+          rest.erase(rest.begin());
+          continue;
+        }
         if (rest.size() < 2) {
-          std::fprintf(stderr, "graspsim: --timeout needs a number of seconds\n");
+          std::fprintf(stderr, "graspsim: %s needs a value\n", opt.c_str());
           return kExitUsage;
         }
-        char* end = nullptr;
-        timeout = std::strtod(rest[1].c_str(), &end);
-        if (end == rest[1].c_str() || *end != '\0' || !std::isfinite(timeout) || !(timeout > 0.0)) {
-          std::fprintf(stderr, "graspsim: --timeout must be a number of seconds > 0, got '%s'\n", rest[1].c_str());
+        if (opt == "--allow") {
+          allow.push_back(rest[1]);
+        } else if (!number(opt, rest[1], opt == "--timeout" ? &timeout : &memory_mb)) {
           return kExitUsage;
         }
         rest.erase(rest.begin(), rest.begin() + 2);
       }
       if (rest.empty()) {
-        std::fprintf(stderr, "graspsim: usage: graspsim run [--timeout SECONDS] SCRIPT.lua [args...]\n");
+        std::fprintf(stderr,
+                     "graspsim: usage: graspsim run [--timeout SECONDS] [--sandbox [--allow DIR]... [--memory MB]] "
+                     "SCRIPT.lua [args...]\n");
+        return kExitUsage;
+      }
+      if (!sandbox && (!allow.empty() || memory_mb > 0.0)) {
+        std::fprintf(stderr, "graspsim: --allow and --memory go with --sandbox\n");
         return kExitUsage;
       }
       Host host(data_dir);
+      if (sandbox) {
+        // the script's folder and the allowed ones for reading and writing, the data folder
+        // (graspsim's Lua modules and models) for reading
+        std::vector<std::string> writable = allow;
+        writable.push_back(rest[0] == "-" ? std::string(".") : fs::path(rest[0]).parent_path().empty()
+                                                                     ? std::string(".")
+                                                                     : fs::path(rest[0]).parent_path().string());
+        host.enable_sandbox(writable, {data_dir});
+        host.set_memory_limit(static_cast<std::size_t>((memory_mb > 0.0 ? memory_mb : 1024.0) * 1024.0 * 1024.0));
+      }
       if (timeout > 0.0) host.set_timeout(timeout);
       std::string script = rest[0];
       std::vector<std::string> args(rest.begin() + 1, rest.end());

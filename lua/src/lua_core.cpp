@@ -131,6 +131,21 @@ int l_list_dir(lua_State* L) {
   });
 }
 
+// graspsim.real_path(path) -> the absolute path with symbolic links and ".." resolved as far
+// as the path exists (std::filesystem::weakly_canonical), for the sandbox's folder checks
+int l_real_path(lua_State* L) {
+  return guarded(L, [&] {
+    const std::string path = check_string(L, 1);
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+    if (ec) p = fs::absolute(path).lexically_normal();
+    std::string out = p.string();
+    while (out.size() > 1 && out.back() == '/') out.pop_back();
+    lua_pushlstring(L, out.data(), out.size());
+    return 1;
+  });
+}
+
 // graspsim.clock() -> seconds on a monotonic clock (only differences are meaningful)
 int l_clock(lua_State* L) {
   auto t = std::chrono::steady_clock::now().time_since_epoch();
@@ -225,6 +240,7 @@ void open_core(lua_State* L) {
       {"mkdir_p", l_mkdir_p},
       {"write_file_atomic", l_write_file_atomic},
       {"list_dir", l_list_dir},
+      {"real_path", l_real_path},
       {"clock", l_clock},
       {"json_encode", l_json_encode},
       {"json_decode", l_json_decode},

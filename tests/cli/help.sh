@@ -24,7 +24,7 @@ cmp -s "$out/help.txt" "$out/help3.txt" || fail "no-argument output differs from
 "$exe" help help >"$out/help_help.txt" || fail "help help: exit $?"
 grep -q "^usage: graspsim help \[COMMAND\]" "$out/help_help.txt" || fail "help help: $(cat "$out/help_help.txt")"
 "$exe" help run >"$out/help_run.txt" || fail "help run: exit $?"
-grep -q "^usage: graspsim run \[--timeout SECONDS\] SCRIPT.lua" "$out/help_run.txt" || fail "help run: $(cat "$out/help_run.txt")"
+grep -q "^usage: graspsim run \[--timeout SECONDS\] \[--sandbox" "$out/help_run.txt" || fail "help run: $(cat "$out/help_run.txt")"
 
 # run --help (and -h) is run's help, not a script named --help
 for flag in --help -h; do

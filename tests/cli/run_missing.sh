@@ -13,5 +13,5 @@ grep -q "no_such_script.lua" "$out/stderr" || fail "missing script not named: $(
 "$exe" run >"$out/stdout" 2>"$out/stderr"
 rc=$?
 [ "$rc" -eq 2 ] || fail "run without script: exit $rc, expected 2"
-grep -q "usage: graspsim run \[--timeout SECONDS\] SCRIPT.lua" "$out/stderr" || fail "no usage line: $(cat "$out/stderr")"
+grep -q "usage: graspsim run \[--timeout SECONDS\] \[--sandbox" "$out/stderr" || fail "no usage line: $(cat "$out/stderr")"
 echo "ok"

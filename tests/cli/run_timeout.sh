@@ -24,5 +24,5 @@ grep -qF "did not stop; ended" "$out/stderr" || fail "stubborn: $(cat "$out/stde
 grep -qx "500500" "$out/stdout" || fail "quick: $(cat "$out/stdout")"
 "$exe" run --timeout -3 "$out/quick.lua" >"$out/stdout" 2>"$out/stderr"
 [ $? -eq 2 ] || fail "--timeout -3 accepted"
-grep -qF -- "--timeout must be a number of seconds > 0, got '-3'" "$out/stderr" || fail "bad timeout: $(cat "$out/stderr")"
+grep -qF -- "--timeout must be a number > 0, got '-3'" "$out/stderr" || fail "bad timeout: $(cat "$out/stderr")"
 echo ok

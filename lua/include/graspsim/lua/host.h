@@ -6,6 +6,7 @@
 //   2 usage or bad input (unknown command, missing script file, graspsim.usage_error()).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -79,6 +80,14 @@ class Host {
   // does not return). Throws InputError for a bad value.
   void set_timeout(double seconds);
 
+  // applies the sandbox (lua/graspsim/sandbox.lua, docs/sandbox.md) to this host's state:
+  // no programs, no native code, no debug library, files only below `writable` (read and
+  // write) and `readable` (read) folders. Throws std::runtime_error when it cannot be applied.
+  void enable_sandbox(const std::vector<std::string>& writable, const std::vector<std::string>& readable);
+  // caps the memory the Lua state allocates (bytes, > 0): an allocation beyond it fails with
+  // Lua's "not enough memory" error (the planner's own C++ data is not counted)
+  void set_memory_limit(std::size_t bytes);
+
   // runs Lua source `code` as chunk `chunkname` (shown in messages, e.g. "test.lua"), like
   // run_file (arg[0] = chunkname).
   int run_string(std::string_view code, const std::string& chunkname,
@@ -90,6 +99,8 @@ class Host {
 
   lua_State* L_ = nullptr;
   std::string data_dir_;
+  struct MemoryCap;  // the counting allocator's state (host.cpp)
+  std::unique_ptr<MemoryCap> cap_;
 };
 
 // the whole command line: `graspsim run SCRIPT [args]`, `graspsim <command> [args]`,
