@@ -48,21 +48,28 @@ table.sort(cands, function(a, b) return a.body.comfort.discomfort < b.body.comfo
 print(("%d of %d wrist poses are reachable"):format(#cands, #clusters.groups))
 assert(#cands > 0, "the upper body reaches none of the wrist poses")
 
--- 5-8. for the two most comfortable: fingertip refinement, closing, quality, hold test
+-- 5-9. for the two most comfortable: fingertip refinement, the palm on the surface, closing,
+-- quality, hold test and the validity check (ok only for a real grasp, docs/validity.md)
 local best = {}
 for i = 1, math.min(2, #cands) do
   local c = cands[i]
   pipeline.refine(ctx, object, c)      -- the system picks the nearest surface points as targets
+  pipeline.seat(ctx, object, c)        -- the palm just touching, never inside
   pipeline.close(ctx, object, c)       -- flex the fingers until each link touches
+  pipeline.clear_overlap(ctx, object, c)  -- a hand still overlapping moves out and closes again
   pipeline.quality(ctx, object, c)     -- Ferrari-Canny epsilon from the contacts
   pipeline.hold(ctx, object, c, { tests = "gravity" })  -- gravity along the six axis directions
-  c.rank, c.status = i, c.awkward and "awkward" or "ok"
-  print(("grasp %d: comfort %.2f, %d contacts, epsilon %.4f, gravity held in %s/6 directions"):format(i,
-    c.body.comfort.score, #c.closed.contacts, c.quality.epsilon, tostring(c.hold.gravity_held or "-")))
+  pipeline.validate(ctx, object, c)
+  c.rank, c.status = i, pipeline.candidate_status(c)
+  print(("grasp %d: %s, comfort %.2f, %d contacts, epsilon %.4f, gravity held in %s/6 directions%s"):format(i,
+    c.status, c.body.comfort.score, #c.closed.contacts, c.quality.epsilon, tostring(c.hold.gravity_held or "-"),
+    #c.validity.reasons > 0 and (" (" .. table.concat(c.validity.reasons, "; ") .. ")") or ""))
   best[#best + 1] = c
 end
 
 -- the report: report.json, report.html and one picture per grasp
-local report = assert(pipeline.write_report(ctx, object, { candidates = best, times = {}, status = "ok",
-  match = match, aligned = {}, shape = aligned.shape }, out))
+local valid = false
+for _, c in ipairs(best) do valid = valid or c.status == "ok" or c.status == "awkward" end
+local report = assert(pipeline.write_report(ctx, object, { candidates = best, times = {},
+  status = valid and "ok" or "no_valid_grasp", match = match, aligned = {}, shape = aligned.shape }, out))
 print(("report: %s (%d grasps)"):format(graspsim.path_join(out, "report.html"), #report.candidates))

@@ -55,9 +55,14 @@ print(("finger posture: %s, worst residual %.2f mm, adopted %s"):format(refine.s
   (refine.max_residual or 0) * 1000, tostring(refine.adopted)))
 
 -- the grasp with the chosen posture; closing the remaining fingers and the quality
+pipeline.seat(ctx, object, chosen)   -- the palm just touching, never inside
 pipeline.close(ctx, object, chosen, { fingers = { "middle", "ring", "little" } })
 local q = pipeline.quality(ctx, object, chosen)
 print(("quality: %s, epsilon %.4f, force closure %s, %d contacts"):format(q.status, q.epsilon, tostring(q.force_closure), q.contacts))
-chosen.rank, chosen.status = 1, #chosen.reasons == 0 and "ok" or "rejected"
-assert(pipeline.write_report(ctx, object, { candidates = { chosen }, times = {}, status = "ok", aligned = {}, shape = shape }, out))
+-- the validity check decides whether it is ok (docs/validity.md)
+pipeline.validate(ctx, object, chosen)
+chosen.rank, chosen.status = 1, pipeline.candidate_status(chosen)
+print(("status: %s%s"):format(chosen.status, #chosen.validity.reasons > 0 and (" (" .. table.concat(chosen.validity.reasons, "; ") .. ")") or ""))
+assert(pipeline.write_report(ctx, object, { candidates = { chosen }, times = {},
+  status = (chosen.status == "ok" or chosen.status == "awkward") and "ok" or "no_valid_grasp", aligned = {}, shape = shape }, out))
 print("report: " .. graspsim.path_join(out, "report.html"))
