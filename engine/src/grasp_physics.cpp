@@ -1,8 +1,9 @@
 #include <graspsim/engine/grasp_physics.h>
 
-#include <graspsim/planner/hand_clearance.h>
-#include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/error.h>
+#include <graspsim/planner/finger_chains.h>
+#include <graspsim/planner/format.h>
+#include <graspsim/planner/hand_clearance.h>
 #include <graspsim/planner/kinematics.h>
 #include <graspsim/planner/mesh_cache.h>
 #include <graspsim/planner/mesh_distance.h>
@@ -308,6 +309,8 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
   for (int f = 0; f < kNumFingers; ++f) {
     const PhysChain& ch = chains[f];
     if (ch.joints.empty()) continue;
+    // chain joint k is a finger's DIP (its third flexion joint), which follows its PIP
+    auto is_dip = [&](size_t k) { return f != static_cast<int>(Finger::kThumb) && k == 2 && ch.joints.size() == 3; };
     std::vector<bool> active(ch.joints.size(), true);
     std::vector<bool> touched(n, false);
     // a finger whose links penetrate at the start (the database shape on an object a little
@@ -362,10 +365,7 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
       for (size_t k = 0; k < ch.joints.size(); ++k) {
         const int j = ch.joints[k];
         if (q[j] >= model.tree.joints[j].upper - 1e-12) active[k] = false;
-        // the DIP (third joint of a finger) follows its PIP (finger_chains.h)
-        if (f != static_cast<int>(Finger::kThumb) && k == 2 && ch.joints.size() == 3 &&
-            q[j] >= options.coupling.max_dip_over_pip * std::max(q[ch.joints[1]], 0.0))
-          active[k] = false;
+        if (is_dip(k) && q[j] >= options.coupling.max_dip_over_pip * std::max(q[ch.joints[1]], 0.0)) active[k] = false;
         for (int l : ch.links)
           if (touched[l] && joint_moves_link(model.tree, j, l)) active[k] = false;
       }
@@ -391,8 +391,7 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
         if (!active[k]) continue;
         const int j = ch.joints[k];
         q[j] = std::min(model.tree.joints[j].upper, q[j] + ch.ratio[k] * ds);
-        if (f != static_cast<int>(Finger::kThumb) && k == 2 && ch.joints.size() == 3)
-          q[j] = std::min(q[j], std::max(before_step[k], options.coupling.max_dip_over_pip * q[ch.joints[1]]));
+        if (is_dip(k)) q[j] = std::min(q[j], std::max(before_step[k], options.coupling.max_dip_over_pip * q[ch.joints[1]]));
       }
       ++out.iterations;
       forward_kinematics(model.tree, q, &st);
@@ -553,7 +552,7 @@ void phys_check_options(const HoldOptions& o) {
   nonneg(o.squeeze_force, "squeeze_force");
   if (!std::isfinite(o.thumb_squeeze_force))
     throw InputError("hold option thumb_squeeze_force must be finite (< 0: squeeze_force), got " +
-                     std::to_string(o.thumb_squeeze_force));
+                     format_number(o.thumb_squeeze_force));
   nonneg(o.hold_force, "hold_force");
   nonneg(o.preload_deg, "preload_deg");
   nonneg(o.contact_stiffness, "contact_stiffness");
@@ -879,8 +878,6 @@ void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& run
     if (e) std::rethrow_exception(e);
 }
 
-}  // namespace
-
 // the contacts of the hand at posture q with the object from the exact geometry: every capsule
 // whose clearance (planner/hand_clearance.h) is at most max_gap touches at the surface point
 // closest to its nearest axis point, the normal pointing into the object
@@ -907,6 +904,8 @@ std::vector<WorldContact> phys_exact_contacts(const HandModel& model, const Eige
   }
   return out;
 }
+
+}  // namespace
 
 HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,
                      const TriangleMesh& object, const Eigen::Isometry3d& X_WO,

@@ -472,17 +472,9 @@ end
 M.close_defaults = { max_step_deg = 4.0, touch_tolerance = 0.0005, fingers = false }
 
 -- the fingers a hand shape names as contacts, in finger order (the ones the closing flexes;
--- the others keep the shape's posture)
+-- the others keep the shape's posture): the database's (grasp_database.h)
 function M.shape_fingers(ctx, shape)
-  local named = {}
-  for _, c in ipairs(ctx.db:grasp(shape).contacts) do
-    for _, f in ipairs(M.fingers) do
-      if c:sub(1, #f) == f then named[f] = true end
-    end
-  end
-  local list = {}
-  for _, f in ipairs(M.fingers) do if named[f] then list[#list + 1] = f end end
-  return list
+  return ctx.db:grasp(shape).fingers
 end
 
 -- fingers: false = the shape's fingers (M.shape_fingers). -> cand.closed (graspsim.physics.close
@@ -657,11 +649,6 @@ M.validate_defaults = {
   limit_margin_deg = 0.5,   -- a joint this close to a limit is at it
 }
 
-local function joint_of(ctx, label)
-  local i = ctx.hand:joint_index(label)
-  return i
-end
-
 -- the posture checks of a person's fingers on the fingers the closing moved: -> reasons (array)
 function M.posture_reasons(ctx, cand, touching, opts)
   local o = options(opts, M.validate_defaults, "pipeline.posture_reasons")
@@ -670,7 +657,7 @@ function M.posture_reasons(ctx, cand, touching, opts)
   local q = cand.q
   for _, f in ipairs(M.shape_fingers(ctx, cand.shape)) do
     if f ~= "thumb" then
-      local pip, dip = joint_of(ctx, f .. "_pip_flexion"), joint_of(ctx, f .. "_dip_flexion")
+      local pip, dip = ctx.hand:joint_index(f .. "_pip_flexion"), ctx.hand:joint_index(f .. "_dip_flexion")
       local p, d = math.deg(q[pip]), math.deg(q[dip])
       if p < o.swan_pip_deg and d > o.swan_dip_deg then
         reasons[#reasons + 1] = ("%s finger swan neck (PIP %.0f deg, DIP %.0f deg)"):format(f, p, d)

@@ -93,7 +93,7 @@ std::string command_list_text(const std::string& data_dir) {
     return "  " + name + std::string(width - name.size() + 3, ' ') + summary + "\n";
   };
   std::string out = "commands:\n";
-  out += row("run", "run a Lua script with the graspsim API: graspsim run [--timeout S] SCRIPT.lua [args...]");
+  out += row("run", "run a Lua script with the graspsim API: graspsim run [--timeout S] [--sandbox] SCRIPT.lua [args...]");
   for (const auto& c : cmds) {
     if (c.name != "run") out += row(c.name, c.summary);
   }

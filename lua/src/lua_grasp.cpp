@@ -86,6 +86,12 @@ void push_grasp(lua_State* L, const GraspShape& g) {
     lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
   }
   lua_setfield(L, -2, "contacts");
+  lua_createtable(L, static_cast<int>(g.fingers.size()), 0);
+  for (size_t i = 0; i < g.fingers.size(); ++i) {
+    lua_pushstring(L, finger_name(g.fingers[i]));
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  lua_setfield(L, -2, "fingers");
   lua_createtable(L, 0, 3);
   lua_pushboolean(L, g.needs.palm);
   lua_setfield(L, -2, "palm");

@@ -94,7 +94,11 @@ GraspShape parse_entry(const std::string& path, const json& e, int index, const 
       if (c.rfind(finger_name(static_cast<Finger>(f)), 0) == 0) named_finger[static_cast<size_t>(f)] = true;
   }
   int fingers_named = 0;
-  for (int f = 1; f < kNumFingers; ++f) fingers_named += named_finger[static_cast<size_t>(f)] ? 1 : 0;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!named_finger[static_cast<size_t>(f)]) continue;
+    g.fingers.push_back(static_cast<Finger>(f));
+    fingers_named += f > 0 ? 1 : 0;
+  }
   g.needs.palm = named_palm && g.kind == "power";
   g.needs.thumb = named_finger[0];
   g.needs.fingers = std::min(2, fingers_named);

@@ -88,7 +88,7 @@ double convex_gap(const MeshDistance& object, const std::vector<Vector3d>& verti
     }
   };
   for (const Vector3d& p : pts) test(p);
-  // face planes (outward) for the vertex test
+  // face planes (outward), for the clipping below
   std::vector<std::pair<Vector3d, double>> planes;
   // the dorsal face (the second outline, hand_model.h) is gridded only at its corners: an
   // object reaches it only through the palmar face or the sides

@@ -48,6 +48,7 @@ struct GraspShape {
   std::string description;  // free text (the object it was made for)
   Eigen::VectorXd q;        // joint angles, rad (deg in the file), within the joint limits
   std::vector<std::string> contact_samples;  // names of HandModel::samples touching the object
+  std::vector<Finger> fingers;  // the fingers its contact samples name, thumb to little
   GraspRequirement needs;    // "requires" in the file
   GraspObjectPrior object;    // "for" in the file (size in mm there)
 
