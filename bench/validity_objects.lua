@@ -146,15 +146,15 @@ function M.cylinder(radius, height)
 end
 
 -- ellipsoid of revolution: radius `rxy` around z, half height `rz`, centred at the origin
-function M.ellipsoid(rxy, rz, rings)
+function M.ellipsoid(rxy, rz, rings, segments)
   rings = rings or RINGS
   local p = { { 0, -rz } }
   arc_to(p, rxy, rz, 0, -pi / 2, pi / 2, rings)
   p[#p] = { 0, rz }  -- the top pole exactly on the axis
-  return M.lathe(p)
+  return M.lathe(p, segments)
 end
 
-function M.sphere(radius, rings) return M.ellipsoid(radius, radius, rings) end
+function M.sphere(radius, rings, segments) return M.ellipsoid(radius, radius, rings, segments) end
 
 -- torus about z centred at the origin: `major` from the axis to the tube's centre line, `minor`
 -- the tube's radius
