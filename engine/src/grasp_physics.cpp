@@ -878,10 +878,9 @@ void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& run
     if (e) std::rethrow_exception(e);
 }
 
-// the contacts of the hand at posture q with the object from the exact geometry: every capsule
-// whose clearance (planner/hand_clearance.h) is at most max_gap touches at the surface point
-// closest to its nearest axis point, the normal pointing into the object
-std::vector<WorldContact> phys_exact_contacts(const HandModel& model, const Eigen::Isometry3d& X_WH,
+}  // namespace
+
+std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Isometry3d& X_WH,
                                               const Eigen::VectorXd& q, const TriangleMesh& object,
                                               const Eigen::Isometry3d& X_WO, double max_gap) {
   const std::shared_ptr<const MeshDistance> dist = shared_mesh_distance(object);
@@ -905,8 +904,6 @@ std::vector<WorldContact> phys_exact_contacts(const HandModel& model, const Eige
   return out;
 }
 
-}  // namespace
-
 HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,
                      const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
                      const std::vector<WorldContact>& contacts_given, const HoldOptions& options) {
@@ -921,7 +918,7 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   // the squeeze presses the touching links: the given contacts, else those of the exact
   // geometry at the closed posture (touching: clearance within 1 mm)
   const std::vector<WorldContact> contacts_closed =
-      contacts_given.empty() ? phys_exact_contacts(model, X_WH, q_closed, object, X_WO, 0.001) : contacts_given;
+      contacts_given.empty() ? exact_contacts(model, X_WH, q_closed, object, X_WO, 0.001) : contacts_given;
   const MeshProperties mp = *shared_mesh_properties(object);
   if (!mp.closed && options.mass <= 0.0)
     throw InputError("object mesh '" + object.name + "' is open (" + std::to_string(mp.boundary_edges) +

@@ -529,6 +529,62 @@ TEST(GraspPhysics, FingersThatStartInsideOpenBeforeTheyClose) {
   EXPECT_GE(c.touching_links, 6);
 }
 
+// a finger that does not close (CloseOptions::fingers) is still opened out of an overlap, and
+// never flexed further; every finger's DIP stays within its PIP's flexion (or where it started)
+TEST(GraspPhysics, NonClosingFingersOnlyOpenAndTheDipFollowsThePip) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  Eigen::VectorXd q_in = g.closed.q;
+  for (int j = 0; j < g.model.num_joints(); ++j) {
+    const std::string& l = g.model.labels[j];
+    if (l.find("cmc") == std::string::npos && l.find("flexion") != std::string::npos) q_in[j] += 20.0 * kDeg;
+  }
+  q_in = g.model.clamp(q_in);
+  World world;
+  const int hand = world.add_hand(g.model, g.X_WH);
+  const int obj = world.add_object(g.mesh);
+  CloseOptions co;
+  co.fingers = {true, true, false, false, false};  // thumb and index close
+  const ClosedGrasp c = close_hand(world, hand, obj, q_in, co);
+  expect_closed_out(g.model, c);
+  const auto chains = finger_flexion_chains(g.model);
+  for (int f = 2; f < kNumFingers; ++f)
+    for (int j : chains[static_cast<size_t>(f)].joints) EXPECT_LE(c.q[j], q_in[j] + 1e-12) << g.model.labels[j];
+  for (int f = 1; f < kNumFingers; ++f) {
+    const auto& ch = chains[static_cast<size_t>(f)].joints;
+    ASSERT_EQ(ch.size(), 3u);
+    EXPECT_LE(c.q[ch[2]], std::max(q_in[ch[2]], co.coupling.max_dip_over_pip * c.q[ch[1]]) + 1e-9)
+        << finger_name(static_cast<Finger>(f));
+  }
+}
+
+// the exact contacts lie on the surface with normals into the object, one per touching capsule;
+// a hold test given none presses exactly those (the same numbers as when they are given)
+TEST(GraspPhysics, HoldWithoutContactsPressesTheExactContacts) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  const std::vector<WorldContact> cs =
+      exact_contacts(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), 0.001);
+  ASSERT_GE(cs.size(), 3u);
+  for (const WorldContact& c : cs) {
+    const Eigen::Vector2d r(c.p_W.x(), c.p_W.y());
+    EXPECT_NEAR(r.norm(), 0.02, 0.0005) << c.link_name;                            // on the wall
+    EXPECT_GT(-Eigen::Vector2d(c.n_W.x(), c.n_W.y()).normalized().dot(r.normalized()), 0.9) << c.link_name;
+    EXPECT_LE(-c.penetration, 0.001 + 1e-12);
+  }
+  HoldOptions ho = gravity_only();
+  ho.squeeze_force = 3.0;
+  const HoldResult none = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), {}, ho);
+  const HoldResult given = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), cs, ho);
+  EXPECT_EQ(none.settle_translation, given.settle_translation);
+  EXPECT_EQ(none.grip_force, given.grip_force);
+  EXPECT_EQ(none.gravity_held, given.gravity_held);
+  // and the squeeze changes the grasp: without it the settled state differs
+  ho.squeeze_force = 0.0;
+  const HoldResult loose = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), {}, ho);
+  EXPECT_NE(loose.grip_force, none.grip_force);
+}
+
 TEST(GraspPhysics, PlannerWrapOfTheHammerHandleHolds) {
   expect_power_grasp_holds(AlignedGrasp(load_mesh(shared("ycb_048_hammer.obj")).mesh, "small_diameter"));
 }

@@ -258,6 +258,14 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
                      const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
                      const std::vector<WorldContact>& contacts_closed, const HoldOptions& options = {});
 
+// the contacts of `model` in posture q at X_WH with `object` at X_WO from the exact geometry (no
+// Bullet world): every capsule whose clearance (planner/hand_clearance.h) is at most max_gap (m)
+// touches at the surface point closest to its nearest axis point, n_W into the object,
+// penetration = minus the clearance, normal_force 0. hold_test presses these when it is given
+// no contacts
+std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q,
+                                         const TriangleMesh& object, const Eigen::Isometry3d& X_WO, double max_gap);
+
 // quality contacts (p, n into the object) from world contacts
 std::vector<Contact> quality_contacts(const std::vector<WorldContact>& contacts);
 
