@@ -37,6 +37,9 @@ pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 find_package(PNG REQUIRED)
+# linear programs (planner/contact_forces.h): GLPK has no pkg-config file in Debian
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
 
 # where the executable finds models/ and lua/ when run from the build tree
 set(GRASPSIM_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -55,7 +58,8 @@ graspsim_module(graspsim_planner planner)
 target_link_libraries(graspsim_planner
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::IPOPT PkgConfig::QHULL)
-target_include_directories(graspsim_planner PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_include_directories(graspsim_planner PRIVATE ${NANOFLANN_INCLUDE_DIR} ${GLPK_INCLUDE_DIR})
+target_link_libraries(graspsim_planner PRIVATE ${GLPK_LIBRARY})
 target_compile_definitions(graspsim_planner PUBLIC
   GRASPSIM_DEFAULT_DATA_DIR="${GRASPSIM_SOURCE_DIR}")
 

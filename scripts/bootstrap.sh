@@ -9,7 +9,7 @@ packages=(
   # physics: bullet in double precision (pkg-config bullet-float64) and its extras (HACD)
   libbullet-dev libbullet-extras-dev
   # math, optimisation, convex hulls
-  libeigen3-dev coinor-libipopt-dev libqhull-dev
+  libeigen3-dev coinor-libipopt-dev libqhull-dev libglpk-dev
   # scripting, headless rendering, images
   liblua5.4-dev libosmesa6-dev libpng-dev libstb-dev
   # data structures and formats

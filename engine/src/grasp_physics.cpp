@@ -1,5 +1,6 @@
 #include <graspsim/engine/grasp_physics.h>
 
+#include <graspsim/planner/contact_forces.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/format.h>
@@ -530,6 +531,18 @@ std::pair<double, double> phys_motion(const Eigen::Isometry3d& X_ref, const Eige
   return {dp, std::abs(aa.angle()) / kDeg};
 }
 
+// m, the contact slop in effect (HoldOptions::contact_slop; < 0: 1.5 mm with the muscle grip,
+// the planner's 1 mm of allowed overlap plus the hull margin, else 0)
+double phys_contact_slop(const HoldOptions& o) {
+  if (o.contact_slop >= 0.0) return o.contact_slop;
+  return o.finger_stiffness > 0.0 ? 0.001 + kWorldHullMargin : 0.0;
+}
+
+// N, the squeeze force of finger f (the thumb's own, if given)
+double phys_finger_force(const HoldOptions& o, int f) {
+  return f == static_cast<int>(Finger::kThumb) && o.thumb_squeeze_force >= 0.0 ? o.thumb_squeeze_force : o.squeeze_force;
+}
+
 void phys_check_options(const HoldOptions& o) {
   auto pos = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v)) {
@@ -557,6 +570,10 @@ void phys_check_options(const HoldOptions& o) {
   nonneg(o.preload_deg, "preload_deg");
   nonneg(o.contact_stiffness, "contact_stiffness");
   nonneg(o.contact_damping, "contact_damping");
+  nonneg(o.finger_stiffness, "finger_stiffness");
+  nonneg(o.finger_stiffening, "finger_stiffening");
+  if (!std::isfinite(o.contact_slop)) throw InputError("hold option contact_slop is not finite");
+  nonneg(o.finger_damping_time, "finger_damping_time");
   nonneg(o.torsional_friction, "torsional_friction");
   nonneg(o.rolling_friction, "rolling_friction");
   nonneg(o.min_joint_torque, "min_joint_torque");
@@ -573,8 +590,8 @@ void phys_check_options(const HoldOptions& o) {
   pos(o.gravity, "gravity");
   pos(o.ramp_time, "ramp_time");
   nonneg(o.torque_ramp_time, "torque_ramp_time");
-  pos(o.max_force, "max_force");
-  pos(o.max_torque, "max_torque");
+  nonneg(o.max_force, "max_force");
+  nonneg(o.max_torque, "max_torque");
   pos(o.max_translation, "max_translation");
   pos(o.max_rotation_deg, "max_rotation_deg");
   auto unit = [](double v, const char* name) {
@@ -603,9 +620,14 @@ class PhysMotor : public btMultiBodyConstraint {
   PhysMotor(btMultiBody* body, int link)
       : btMultiBodyConstraint(body, nullptr, link, -1, 1, true, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
         parent_(body->getLink(link).m_parent) {}
-  void set(btScalar target, btScalar max_impulse) {
+  // stiffness (N m/rad) > 0 makes the row an implicit spring-damper about the target (the
+  // joint torque is stiffness x (target - q) - damping x qd, up to the impulse limit; the
+  // ERP/CFM form of a spring, stable for any stiffness); 0 the stiff row above
+  void set(btScalar target, btScalar max_impulse, btScalar stiffness = 0, btScalar damping = 0) {
     target_ = target;
     m_maxAppliedImpulse = max_impulse;
+    stiffness_ = stiffness;
+    damping_ = damping;
   }
   void finalizeMultiDof() override {
     allocateJacobiansMultiDof();
@@ -632,6 +654,16 @@ class PhysMotor : public btMultiBodyConstraint {
     const btVector3 zero(0, 0, 0);
     fillMultiBodyConstraint(row, data, jacobianA(0), nullptr, zero, zero, zero, zero, 0, info, -m_maxAppliedImpulse,
                             m_maxAppliedImpulse, false, 1, false, rhs);
+    if (stiffness_ > 0 && row.m_jacDiagABInv > 0) {
+      // implicit spring: over the step tau = k (target - q - h qd') - c qd', i.e. the velocity
+      // qd' = k (target - q) / (k h + c) - lambda / (h (k h + c)) for the row's impulse lambda
+      const btScalar h = info.m_timeStep, kc = stiffness_ * h + damping_;
+      const btScalar cfm = 1 / (h * kc);
+      const btScalar diag = 1 / (1 / row.m_jacDiagABInv + cfm);
+      row.m_jacDiagABInv = diag;
+      row.m_rhs = (stiffness_ * (target_ - q) / kc - qd) * diag;
+      row.m_cfm = cfm * diag;
+    }
     row.m_orgConstraint = this;
     row.m_orgDofIndex = 0;
     const btMultibodyLink& link = m_bodyA->getLink(m_linkA);
@@ -646,7 +678,7 @@ class PhysMotor : public btMultiBodyConstraint {
     return c ? c->getIslandTag() : -1;
   }
   int parent_;
-  btScalar target_ = 0;
+  btScalar target_ = 0, stiffness_ = 0, damping_ = 0;
 };
 
 // one Bullet world of the hold test: the hand fixed at X_WH in posture q with its soft skin,
@@ -661,9 +693,12 @@ struct PhysHoldWorld {
   double time_step = 0.0;
   bool one_sided = true;  // PhysMotor, else bullet's motors (World::set_hand_motors)
 
-  // position targets q (rad) and torque limits (N m, > 0) for every joint of the hand
-  void drive(const Eigen::VectorXd& q, const Eigen::VectorXd& torque) {
+  // position targets q (rad) and torque limits (N m, > 0) for every joint of the hand; with
+  // stiffness (N m/rad per joint, non-empty) every joint is a spring-damper about its target
+  void drive(const Eigen::VectorXd& q, const Eigen::VectorXd& torque, const Eigen::VectorXd& stiffness = {},
+             const Eigen::VectorXd& damping = {}) {
     if (!one_sided) {
+      if (stiffness.size() > 0) throw InputError("hold option one_sided_motors = false needs finger_stiffness = 0");
       world->set_hand_motors(hand, q, torque);
       return;
     }
@@ -674,7 +709,11 @@ struct PhysHoldWorld {
         world->bullet_world()->addMultiBodyConstraint(motors.back().get());
       }
     }
-    for (size_t j = 0; j < motors.size(); ++j) motors[j]->set(q[static_cast<Eigen::Index>(j)], torque[static_cast<Eigen::Index>(j)] * time_step);
+    for (size_t j = 0; j < motors.size(); ++j) {
+      const auto i = static_cast<Eigen::Index>(j);
+      motors[j]->set(q[i], torque[i] * time_step, stiffness.size() > 0 ? stiffness[i] : 0.0,
+                     damping.size() > 0 ? damping[i] : 0.0);
+    }
   }
   // the world first (after taking the motors out of it), then what it used
   void release() {
@@ -704,6 +743,7 @@ PhysHoldWorld phys_hold_world(const HandModel& model, const Eigen::Isometry3d& X
   {
     btContactSolverInfo& si = world.bullet_world()->getSolverInfo();
     si.m_leastSquaresResidualThreshold = options.solver_residual;
+    si.m_linearSlop = phys_contact_slop(options);
     if (options.warm_start) si.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     si.m_articulatedWarmstartingFactor = options.warm_start_factor;
   }
@@ -728,21 +768,23 @@ PhysHoldWorld phys_hold_world(const HandModel& model, const Eigen::Isometry3d& X
 
   // soft skin (docs/physics.md "Why the squeeze failed"): compliant contacts on every hand
   // collider (bullet turns stiffness k and damping d into an implicit per-contact ERP/CFM,
-  // stable for any k) and torsional friction (the soft-finger model: a contact patch resists
-  // spinning about its normal). bullet combines stiffnesses in series (the object stays rigid)
-  // and spinning frictions as a product (the object's is set to 1, so the hand's applies).
+  // stable for any k), and the soft-finger torques: a contact resists spinning about its normal
+  // up to torsional_friction x its normal force and rolling up to rolling_friction x it. bullet
+  // combines a pair's spinning (rolling) coefficients as s_A f_B + s_B f_A (btManifoldResult),
+  // so the object's are 0 and the hand's are the wanted value over the object's friction
+  const double f_object = options.object_friction;
   auto soften = [&](btCollisionObject* c) {
     if (c == nullptr) return;
     if (options.contact_stiffness > 0.0) c->setContactStiffnessAndDamping(options.contact_stiffness, options.contact_damping);
-    c->setSpinningFriction(options.torsional_friction);
-    c->setRollingFriction(options.rolling_friction);
+    c->setSpinningFriction(f_object > 0.0 ? options.torsional_friction / f_object : 0.0);
+    c->setRollingFriction(f_object > 0.0 ? options.rolling_friction / f_object : 0.0);
   };
   for (btMultiBody* mb : world.bullet_hand_bodies(w.hand)) {
     soften(mb->getBaseCollider());
     for (int l = 0; l < mb->getNumLinks(); ++l) soften(mb->getLink(l).m_collider);
   }
-  world.bullet_object(w.obj)->setSpinningFriction(1.0);
-  world.bullet_object(w.obj)->setRollingFriction(1.0);
+  world.bullet_object(w.obj)->setSpinningFriction(0.0);
+  world.bullet_object(w.obj)->setRollingFriction(0.0);
   world.forget_contacts();
   return w;
 }
@@ -758,7 +800,7 @@ struct PhysRunContext {
   Eigen::VectorXd q_ref;
   Eigen::Isometry3d X_ref = Eigen::Isometry3d::Identity();
   // the motors: targets with the full squeeze, torque limits
-  Eigen::VectorXd target, torque;
+  Eigen::VectorXd target, torque, stiffness, damping;
   double mass = 0.0;
   Eigen::Matrix3d inertia_O = Eigen::Matrix3d::Zero();  // about the centre of mass, frame O
 };
@@ -781,7 +823,7 @@ void phys_run(const PhysRunContext& ctx, DisturbanceResult& r) {
   const HoldOptions& options = *ctx.options;
   PhysHoldWorld w = phys_hold_world(*ctx.model, ctx.X_WH, ctx.q_ref, *ctx.object, ctx.X_ref, *ctx.pieces, options);
   World& world = *w.world;
-  w.drive(ctx.target, ctx.torque);
+  w.drive(ctx.target, ctx.torque, ctx.stiffness, ctx.damping);
   const bool constant_load = r.kind == DisturbanceKind::kGravity;
   if (constant_load) world.set_gravity(options.gravity * r.direction_W);
   const double dt = options.world.time_step;
@@ -878,6 +920,147 @@ void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& run
     if (e) std::rethrow_exception(e);
 }
 
+// the contact's speed into the object (m/rad) when joint j turns: n . (axis_j x (p - o_j)),
+// the joint's column of the contact's jacobian along its normal (st at the hand's posture)
+double phys_contact_speed(const HandModel& model, const KinematicState& st, const Eigen::Isometry3d& X_HW,
+                          const WorldContact& c, int j) {
+  const Eigen::Vector3d p_H = X_HW * c.p_W, n_H = X_HW.linear() * c.n_W.normalized();
+  const Eigen::Vector3d axis = model.tree.joints[static_cast<size_t>(j)].sign * st.X_BJ[static_cast<size_t>(j)].linear().col(2);
+  return n_H.dot(axis.cross(p_H - st.X_BJ[static_cast<size_t>(j)].translation()));
+}
+
+// palm links: the palm frame and the links that carry only palm prisms (the ring and little
+// carpometacarpal links); the arm holds them, the fingers press
+bool phys_pressed(const HandModel& model, const WorldContact& c) {
+  if (c.link < 0) return false;
+  bool prism = false;
+  for (const HandConvex& v : model.convexes) prism = prism || v.link == c.link;
+  if (!prism) return true;
+  for (const HandCapsule& v : model.capsules)
+    if (v.link == c.link) return true;
+  return false;
+}
+
+// the joint advance (rad, per joint) that moves each pressed contact `depth` + its gap further
+// into the object: per finger the least-squares dq with n_c . J_c dq = depth - penetration_c
+Eigen::VectorXd phys_touch_advance(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q,
+                                   const std::vector<WorldContact>& contacts, double depth) {
+  const int n = model.num_joints();
+  KinematicState st;
+  forward_kinematics(model.tree, q, &st);
+  const Eigen::Isometry3d X_HW = X_WH.inverse();
+  Eigen::VectorXd advance = Eigen::VectorXd::Zero(n);
+  for (int f = 0; f < kNumFingers; ++f) {
+    std::vector<const WorldContact*> rows;
+    for (const WorldContact& c : contacts)
+      if (phys_pressed(model, c) && static_cast<int>(model.joint_finger[c.link]) == f) rows.push_back(&c);
+    if (rows.empty()) continue;
+    std::vector<int> cols;
+    for (int j = 0; j < n; ++j)
+      if (static_cast<int>(model.joint_finger[j]) == f) cols.push_back(j);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols.size()));
+    Eigen::VectorXd b(static_cast<Eigen::Index>(rows.size()));
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const auto ri = static_cast<Eigen::Index>(r);
+      b[ri] = std::max(0.0, depth - rows[r]->penetration);
+      for (size_t k = 0; k < cols.size(); ++k)
+        if (joint_moves_link(model.tree, cols[k], rows[r]->link))
+          A(ri, static_cast<Eigen::Index>(k)) = phys_contact_speed(model, st, X_HW, *rows[r], cols[k]);
+    }
+    const Eigen::VectorXd dq = A.completeOrthogonalDecomposition().solve(b);
+    for (size_t k = 0; k < cols.size(); ++k) advance[cols[k]] += dq[static_cast<Eigen::Index>(k)];
+  }
+  return advance;
+}
+
+// the position preload's targets: each touching finger advances its flexion joints (in the
+// closing coupling ratios) until its deepest contact would sit squeeze force / contact_stiffness
+// further into the object, so that the skin pushes with about that force; no joint advances
+// more than preload_deg
+Eigen::VectorXd phys_preload_targets(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q,
+                                     const std::vector<WorldContact>& contacts, const HoldOptions& o) {
+  KinematicState st;
+  forward_kinematics(model.tree, q, &st);
+  const Eigen::Isometry3d X_HW = X_WH.inverse();
+  Eigen::VectorXd target = q;
+  const auto chains = phys_chains(model, ClosingCoupling{});
+  for (int f = 0; f < kNumFingers; ++f) {
+    const double force = o.contact_stiffness > 0.0 ? phys_finger_force(o, f) / o.contact_stiffness : 0.0;
+    if (!(force > 0.0)) continue;
+    // the skin acts from contact_slop deep in bullet's geometry (the exact surface + the margin)
+    const double depth = force + std::max(0.0, phys_contact_slop(o) - kWorldHullMargin);
+    const FingerChain& ch = chains[static_cast<size_t>(f)];
+    double v_max = 0.0;  // largest speed (m per unit of the closing parameter) of a contact into the object
+    for (const WorldContact& c : contacts) {
+      if (c.link < 0 || static_cast<int>(model.joint_finger[c.link]) != f) continue;
+      double v = 0.0;
+      for (size_t k = 0; k < ch.joints.size(); ++k)
+        if (joint_moves_link(model.tree, ch.joints[k], c.link)) v += ch.ratio[k] * phys_contact_speed(model, st, X_HW, c, ch.joints[k]);
+      v_max = std::max(v_max, v);
+    }
+    if (v_max < 1e-6) continue;  // no contact that the finger's flexion pushes into the object
+    double ds = depth / v_max;
+    double r_max = 0.0;
+    for (double r : ch.ratio) r_max = std::max(r_max, r);
+    if (r_max > 0.0) ds = std::min(ds, o.preload_deg * kDeg / r_max);  // cap per joint
+    for (size_t k = 0; k < ch.joints.size(); ++k) {
+      const KinematicJoint& kj = model.tree.joints[ch.joints[k]];
+      target[ch.joints[k]] = std::clamp(q[ch.joints[k]] + ch.ratio[k] * ds, kj.lower, kj.upper);
+    }
+  }
+  return target;
+}
+
+// the muscle squeeze at posture q with contacts cs: the largest internal squeeze
+// (contact_forces.h: no net force or torque on the object, in the friction cones) in which no
+// finger contact pushes more than its finger's force shared by the finger's contacts, while the
+// palm's contacts push back whatever balances the fingers; tau = sum_c J_c^T f_c, the joint
+// torques that press those forces
+struct PhysSqueeze {
+  Eigen::VectorXd tau;
+  double normal_force = 0.0;  // N, the finger contacts' normal forces summed
+  std::string status;         // the program's status, empty when nothing was pressed
+};
+PhysSqueeze phys_squeeze(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q,
+                         const std::vector<WorldContact>& cs, const Eigen::Vector3d& com_W, const HoldOptions& o) {
+  const int n = model.num_joints();
+  PhysSqueeze out;
+  out.tau = Eigen::VectorXd::Zero(n);
+  std::array<int, kNumFingers> count{};
+  for (const WorldContact& c : cs)
+    if (phys_pressed(model, c)) ++count[static_cast<size_t>(model.joint_finger[c.link])];
+  std::vector<double> bound;
+  bool any = false;
+  for (const WorldContact& c : cs) {
+    const int f = phys_pressed(model, c) ? static_cast<int>(model.joint_finger[c.link]) : -1;
+    const double b = f < 0 ? std::numeric_limits<double>::infinity() : phys_finger_force(o, f) / count[static_cast<size_t>(f)];
+    any = any || (f >= 0 && b > 0.0);
+    bound.push_back(b);
+  }
+  if (!any) return out;
+  ContactForceOptions fo;
+  fo.mu = o.hand_friction * o.object_friction;
+  fo.torsional = o.torsional_friction;
+  fo.com = com_W;
+  const ContactForceResult sq = internal_squeeze(quality_contacts(cs), bound, fo);
+  out.status = to_string(sq.status);
+  if (sq.status != ContactForceStatus::kOk) return out;
+  KinematicState st;
+  forward_kinematics(model.tree, q, &st);
+  const Eigen::Isometry3d X_HW = X_WH.inverse();
+  for (size_t i = 0; i < cs.size(); ++i) {
+    if (!phys_pressed(model, cs[i])) continue;
+    out.normal_force += sq.fn[i];
+    const Eigen::Vector3d p_H = X_HW * cs[i].p_W, f_H = X_HW.linear() * sq.f[i];
+    for (int j = 0; j < n; ++j) {
+      if (!joint_moves_link(model.tree, j, cs[i].link)) continue;
+      const Eigen::Vector3d axis = model.tree.joints[static_cast<size_t>(j)].sign * st.X_BJ[static_cast<size_t>(j)].linear().col(2);
+      out.tau[j] += f_H.dot(axis.cross(p_H - st.X_BJ[static_cast<size_t>(j)].translation()));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Isometry3d& X_WH,
@@ -887,10 +1070,8 @@ std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Is
   KinematicState st;
   forward_kinematics(model.tree, q, &st);
   const Eigen::Isometry3d X_OH = X_WO.inverse() * X_WH;
-  HandClearanceOptions co;
-  co.convexes = false;
   std::vector<WorldContact> out;
-  for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH, co)) {
+  for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH)) {
     if (!(c.gap <= max_gap)) continue;
     const MeshDistanceResult r = dist->closest_point(c.p_O);
     WorldContact w;
@@ -898,7 +1079,9 @@ std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Is
     w.n_W = -(X_WO.linear() * r.normal);
     w.penetration = -c.gap;
     w.link = c.link;
-    w.link_name = model.tree.joints[static_cast<size_t>(c.link)].name + " " + model.labels[static_cast<size_t>(c.link)];
+    w.link_name = c.link < 0 ? "palm"
+                             : model.tree.joints[static_cast<size_t>(c.link)].name + " " +
+                                   model.labels[static_cast<size_t>(c.link)];
     out.push_back(w);
   }
   return out;
@@ -943,79 +1126,81 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   // bullet's default combination of the two friction coefficients is their product
   res.friction = options.hand_friction * options.object_friction;
 
-  // motors. every joint is held by a stiff position motor (torque limit hold_force x the
-  // distance from the joint to its fingertip, never saturated by the squeeze). the squeeze is
-  // a position preload against the compliant skin: each touching finger advances its flexion
-  // joints (in the closing coupling ratios) until its deepest contact would sit
-  // depth = squeeze_force / contact_stiffness further into the object, so the skin pushes with
-  // about squeeze_force. the earlier squeeze (saturated motors, i.e. constant finger forces)
-  // has no stiffness along the closing direction: the object drifted and was thrown out.
+  // the motors (docs/physics.md "The grip"). every joint has a position motor whose torque
+  // limit is hold_force x the distance from the joint to its fingertip (at least
+  // min_joint_torque, and twice the squeeze's torque). the muscle grip (finger_stiffness > 0):
+  // the motors are springs; the fingers first advance onto the object, then press the squeeze
+  // that their contacts can balance. the position preload (finger_stiffness = 0): stiff motors
+  // whose targets lie beyond the contact by the skin's compression at the squeeze force
   KinematicState st;
   forward_kinematics(model.tree, q_closed, &st);
-  Eigen::VectorXd target = q_closed, torque(n);
+  Eigen::VectorXd target = q_closed, torque(n), stiffness, damping;  // stiffness empty: stiff motors
   for (int j = 0; j < n; ++j) {
     const int f = static_cast<int>(model.joint_finger[j]);
     const HandFingertip& tip = model.fingertips[f];
     const double lever = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
     torque[j] = std::max(options.min_joint_torque, options.hold_force * lever);
   }
-  auto preload_depth = [&](int f) {
-    const double force = f == static_cast<int>(Finger::kThumb) && options.thumb_squeeze_force >= 0.0
-                             ? options.thumb_squeeze_force
-                             : options.squeeze_force;
-    return options.contact_stiffness > 0.0 ? force / options.contact_stiffness : 0.0;
-  };
-  {
-    const auto chains = phys_chains(model, ClosingCoupling{});
-    const Eigen::Isometry3d X_HW = X_WH.inverse();
-    for (int f = 0; f < kNumFingers; ++f) {
-      const double depth = preload_depth(f);
-      if (!(depth > 0.0)) continue;
-      const FingerChain& ch = chains[f];
-      // largest speed (m per unit of the closing parameter) of a contact into the object
-      double v_max = 0.0;
-      for (const WorldContact& c : contacts_closed) {
-        if (c.link < 0 || static_cast<int>(model.joint_finger[c.link]) != f) continue;
-        const Eigen::Vector3d p_H = X_HW * c.p_W, n_H = X_HW.linear() * c.n_W.normalized();
-        double v = 0.0;
-        for (size_t k = 0; k < ch.joints.size(); ++k) {
-          const int j = ch.joints[k];
-          if (!joint_moves_link(model.tree, j, c.link)) continue;
-          const Eigen::Vector3d axis = model.tree.joints[j].sign * st.X_BJ[j].linear().col(2);
-          v += ch.ratio[k] * n_H.dot(axis.cross(p_H - st.X_BJ[j].translation()));
-        }
-        v_max = std::max(v_max, v);
-      }
-      if (v_max < 1e-6) continue;  // no contact that the finger's flexion pushes into the object
-      double ds = depth / v_max;
-      double r_max = 0.0;
-      for (double r : ch.ratio) r_max = std::max(r_max, r);
-      if (r_max > 0.0) ds = std::min(ds, options.preload_deg * kDeg / r_max);  // cap per joint
-      for (size_t k = 0; k < ch.joints.size(); ++k) {
-        const KinematicJoint& kj = model.tree.joints[ch.joints[k]];
-        target[ch.joints[k]] = std::clamp(q_closed[ch.joints[k]] + ch.ratio[k] * ds, kj.lower, kj.upper);
-      }
+  const bool muscle = options.finger_stiffness > 0.0;
+  if (muscle) {
+    // every joint a spring of stiffness k_tip x lever^2 (lever: joint to fingertip, so that a
+    // fingertip pushed along its flexion feels about k_tip), k_tip = finger_stiffness +
+    // finger_stiffening x the finger's squeeze force: a finger that presses harder is stiffer
+    stiffness.resize(n);
+    damping.resize(n);
+    for (int j = 0; j < n; ++j) {
+      const HandFingertip& tip = model.fingertips[static_cast<int>(model.joint_finger[j])];
+      const double lever = std::max(0.005, (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm());
+      const double k_tip = options.finger_stiffness + options.finger_stiffening *
+                                                          phys_finger_force(options, static_cast<int>(model.joint_finger[j]));
+      stiffness[j] = k_tip * lever * lever;
+      damping[j] = options.finger_damping_time * stiffness[j];
     }
+    // phase 1 target: the touching fingers advance until their contacts reach the depth at
+    // which bullet's skin acts (contact_slop in bullet's geometry: the exact surface plus the
+    // hull margin): the least-squares joint advance dq with n_c . J_c dq = depth to go
+    target = q_closed + phys_touch_advance(model, X_WH, q_closed, contacts_closed,
+                                           phys_contact_slop(options) - kWorldHullMargin);
+  } else {
+    target = phys_preload_targets(model, X_WH, q_closed, contacts_closed, options);
   }
-  // settle under the squeeze, the targets ramped in over the first 60% of the settling time
-  // so that the fingers press gently
+  // settle: the targets ramped in over the first 60% of the settling time so that the fingers
+  // press gently. with the muscle grip the first 30% bring the fingers onto the object, then
+  // the squeeze of the contacts bullet has there is computed and ramped in over the next 30%
+  Eigen::VectorXd from = q_closed;
   auto drive = [&](double frac) {
-    hw.drive(Eigen::VectorXd(q_closed + frac * (target - q_closed)), torque);
+    hw.drive(Eigen::VectorXd(from + frac * (target - from)), torque, stiffness, damping);
   };
   drive(0.0);
   const double dt = options.world.time_step;
   auto steps = [&](double t) { return std::max(1, static_cast<int>(std::lround(t / dt))); };
   const int settle_steps = options.settle_time > 0.0 ? steps(options.settle_time) : 0;
   double worst_t = 0.0, worst_r = 0.0;
-  const int ramp_steps = std::max(1, static_cast<int>(0.6 * settle_steps));
+  const int ramp_steps = std::max(1, static_cast<int>((muscle ? 0.3 : 0.6) * settle_steps));
   // the speed at the end is the mean over the last rest_window (the motion across it over its
   // length): the speed of one step also counts a jitter in place (a wrap's skin springs
   // vibrate the object by fractions of a millimetre), which the runs start without anyway
   const int window = std::clamp(steps(options.rest_window), 1, std::max(1, settle_steps));
   std::vector<Eigen::Isometry3d> poses{world.object_pose(obj)};
   poses.reserve(static_cast<size_t>(settle_steps) + 1);
+  int phase_start = 0;
   for (int i = 0; i < settle_steps; ++i) {
-    drive(std::min(1.0, static_cast<double>(i + 1) / ramp_steps));
+    if (muscle && i == ramp_steps) {
+      // phase 2: the squeeze at the contacts the fingers have now
+      const Eigen::VectorXd q_now = world.hand_posture(hand);
+      const std::vector<WorldContact> now = world_contacts(world, hand, obj);
+      const Eigen::Vector3d com_W = world.object_pose(obj) * world.object_body_frame(obj).translation();
+      const PhysSqueeze sq = phys_squeeze(model, X_WH, q_now, now, com_W, options);
+      res.squeeze_force = sq.normal_force;
+      res.squeeze_status = sq.status;
+      from = target;
+      for (int j = 0; j < n; ++j) {
+        target[j] = from[j] + sq.tau[j] / stiffness[j];
+        torque[j] = std::max(torque[j], 2.0 * std::abs(sq.tau[j]));
+      }
+      phase_start = i;
+    }
+    drive(std::min(1.0, static_cast<double>(i + 1 - phase_start) / ramp_steps));
     world.step();
     poses.push_back(world.object_pose(obj));
     const auto [dp, dr] = phys_motion(X_WO, poses.back());
@@ -1053,23 +1238,29 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   ctx.X_ref = world.object_pose(obj);
   ctx.target = target;
   ctx.torque = torque;
+  ctx.stiffness = stiffness;
+  ctx.damping = damping;
   ctx.mass = res.mass;
   ctx.inertia_O = res.mass_properties.inertia_O;
 
   // the quality's weakest direction (disturbance along -u: the grasp applies least along u)
   const Eigen::Vector3d com_W = ctx.X_ref * world.object_body_frame(obj).translation();
+  // the object's reach L: its largest distance from the centre of mass to a vertex (m)
+  double reach = 0.0;
+  for (const auto& v : object.vertices) reach = std::max(reach, (ctx.X_ref * v - com_W).norm());
   const std::vector<WorldContact>& qc = contacts_closed.empty() ? res.contacts : contacts_closed;
   if (options.weakest_direction && !qc.empty()) {
     QualityOptions qo = options.quality;
     qo.mu = res.friction;
     qo.torsional = options.torsional_friction;  // the same soft-finger contact as the skin's
     qo.com = com_W;
-    double L = 0.0;
-    for (const auto& v : object.vertices) L = std::max(L, (X_WO * v - com_W).norm());
-    if (!qo.torque_scale) qo.torque_scale = std::max(L, 1e-3);
+    if (!qo.torque_scale) qo.torque_scale = std::max(reach, 1e-3);
     res.quality = grasp_quality(quality_contacts(qc), qo);
   }
 
+  // the ramps' caps (HoldOptions::max_force, max_torque; 0: 50 m g, 50 m g L)
+  const double max_force = options.max_force > 0.0 ? options.max_force : 50.0 * res.mass * options.gravity;
+  const double max_torque = options.max_torque > 0.0 ? options.max_torque : 50.0 * res.mass * options.gravity * reach;
   // the runs, in the order of the results
   const char* axes[3] = {"x", "y", "z"};
   std::vector<DisturbanceResult> runs;
@@ -1095,7 +1286,7 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
         r.kind = force ? DisturbanceKind::kForce : DisturbanceKind::kTorque;
         r.direction_W = Eigen::Vector3d::Unit(a) * sgn;
         r.name = std::string(force ? "force " : "torque ") + (sgn < 0 ? "-" : "+") + axes[a];
-        r.max_value = force ? options.max_force : options.max_torque;
+        r.max_value = force ? max_force : max_torque;
         runs.push_back(r);
       }
     }
@@ -1109,7 +1300,7 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     r.wrench_W.head<3>() = -u.head<3>();
     r.wrench_W.tail<3>() = -res.quality->torque_scale * u.tail<3>();
     r.direction_W = r.wrench_W.head<3>();
-    r.max_value = options.max_force;
+    r.max_value = max_force;
     runs.push_back(r);
   } else if (options.weakest_direction) {
     res.warnings.push_back(res.quality ? "weakest direction unavailable: quality " +
@@ -1130,6 +1321,31 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
                  if (!contacts_closed.empty()) gather_contacts();
                });
   hw.release();  // the settling world is no longer needed
+
+  // the analytic breakaway of every run: the settled contacts, each within its settled normal
+  // force, balancing the run's load (contact_forces.h; the same friction and soft-finger pair)
+  if (res.settled && !res.contacts.empty()) {
+    std::vector<double> bound;
+    for (const WorldContact& c : res.contacts) bound.push_back(std::max(0.0, c.normal_force));
+    ContactForceOptions fo;
+    fo.mu = res.friction;
+    fo.torsional = options.torsional_friction;
+    fo.com = com_W;
+    const std::vector<Contact> qc_settled = quality_contacts(res.contacts);
+    for (DisturbanceResult& r : runs) {
+      Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+      if (r.kind == DisturbanceKind::kTorque)
+        w.tail<3>() = r.direction_W;
+      else if (r.kind == DisturbanceKind::kWrench)
+        w = r.wrench_W;
+      else
+        w.head<3>() = r.direction_W;
+      if (!(w.norm() > 0.0)) continue;
+      const ContactForceResult b = breakaway_load(qc_settled, bound, w, fo);
+      if (b.status == ContactForceStatus::kOk || b.status == ContactForceStatus::kUnbounded) r.predicted = b.value;
+    }
+  }
+  for (DisturbanceResult& r : runs) r.capped = r.kind != DisturbanceKind::kGravity && r.held;
 
   // overall
   res.min_ramp_fraction = 1.0;

@@ -155,7 +155,7 @@ std::shared_ptr<WorldStaticMesh> world_static_mesh(const TriangleMesh& mesh) {
         static_cast<int>(m.triangles.size()), s->index_data.data(), 3 * static_cast<int>(sizeof(int)),
         static_cast<int>(m.vertices.size()), s->vertex_data.data(), 3 * static_cast<int>(sizeof(btScalar)));
     s->shape = std::make_unique<btBvhTriangleMeshShape>(s->mesh_interface.get(), true);
-    s->shape->setMargin(0.0005);
+    s->shape->setMargin(kWorldHullMargin);
     return s;
   });
 }
@@ -413,7 +413,7 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
       for (const auto& p : c.points_L) hull->addPoint(bt(Eigen::Vector3d(to_B(link, p) - com)), false);
       // the margin first: recalcLocalAabb caches the local box with the margin of the moment
       // (bullet's default 4 cm), and every later box query adds the margin once more
-      hull->setMargin(0.0005);  // bullet's default 4 cm margin would swell the palm
+      hull->setMargin(kWorldHullMargin);
       hull->recalcLocalAabb();
       compound->addChildShape(btTransform::getIdentity(), hull.get());
       a->shapes.push_back(std::move(hull));
@@ -643,7 +643,7 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
       auto hull = std::make_unique<WorldBreakingShape<btConvexHullShape>>();
       for (const auto& v : pts) hull->addPoint(bt(Eigen::Vector3d(X_BO * v)), false);
       // the margin first: recalcLocalAabb caches the local box with the margin of the moment
-      hull->setMargin(0.0005);  // bullet's default 4 cm margin would swell small objects
+      hull->setMargin(kWorldHullMargin);
       hull->recalcLocalAabb();
       hull->breaking = world_breaking_threshold(*hull);
       return hull;

@@ -89,11 +89,19 @@ if h.quality ~= graspsim.json_null then
 end
 print(("settling: %s (moved %.1f mm, %.1f deg; grip %.2f N)"):format(h.settled and "at rest" or "FAILED",
   h.settle_translation * 1000, h.settle_rotation_deg, h.grip_force))
-print(("%-12s %-5s %10s %10s %9s %9s"):format("disturbance", "held", "held", "max", "moved mm", "deg"))
+-- the breakaway per disturbance: measured (the load at the first 5 mm / 5 deg of motion; a
+-- ramp that held to its cap reads ">= cap") and predicted (the load the settled contacts can
+-- balance within their normal forces, docs/physics.md "Breakaway loads")
+print(("%-12s %-5s %11s %11s %11s %9s %9s"):format("disturbance", "held", "breakaway", "predicted", "cap", "moved mm",
+  "deg"))
 for _, d in ipairs(h.results) do
   local unit = d.kind == "torque" and "N m" or "N"
-  print(("%-12s %-5s %6.3f %-3s %6.3f %-3s %9.2f %9.2f"):format(d.name, d.held and "yes" or "no", d.held_value,
-    unit, d.max_value, unit, d.translation * 1000, d.rotation_deg))
+  local measured = d.kind == "gravity" and (d.held and "held" or "drops") or
+    ((d.capped and ">=" or "") .. ("%.3f"):format(d.held_value))
+  local predicted = d.predicted ~= graspsim.json_null and ("%.3f"):format(d.predicted) or
+    (d.predicted_unbounded and "unbounded" or "-")
+  print(("%-12s %-5s %7s %-3s %7s %-3s %7.3f %-3s %9.2f %9.2f"):format(d.name, d.held and "yes" or "no", measured, unit,
+    predicted, unit, d.max_value, unit, d.translation * 1000, d.rotation_deg))
 end
 print(("overall: gravity held in %d/6 directions, min force held %.2f N, min torque held %.3f N m, weakest %.2f N"):format(
   h.gravity_held, h.min_force_held, h.min_torque_held, h.weakest_held))

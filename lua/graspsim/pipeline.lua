@@ -1300,6 +1300,29 @@ function M.candidate_record(ctx, cand)
              mass_kg = h.mass or null, friction = h.friction or null, torsional_friction_m = h.torsional_friction or null,
              grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
              grip_force_N = h.grip_force and round(h.grip_force, 3) or null,
+             -- per run: the breakaway measured (the load held; null for gravity) and predicted
+             -- (the load the settled contacts can balance, docs/physics.md), N or N m
+             breakaway = (function()
+               local t = {}
+               for _, d in ipairs(h.results or {}) do
+                 t[#t + 1] = { kind = d.kind, name = d.name, direction = vec_round(d.direction, 6),
+                               held = d.held, measured = d.kind ~= "gravity" and round(d.held_value, 4) or null,
+                               predicted = type(d.predicted) == "number" and round(d.predicted, 4) or null,
+                               capped = d.capped or false }
+               end
+               return t
+             end)(),
+             -- the smallest predicted breakaway along the six gravity directions over the weight
+             -- m g: how many times its weight the grasp could hold by the settled forces
+             safety_factor_predicted = (function()
+               local low
+               for _, d in ipairs(h.results or {}) do  -- a gravity run's max_value is m g
+                 if d.kind == "gravity" and type(d.predicted) == "number" and d.max_value > 0 then
+                   low = math.min(low or math.huge, d.predicted / d.max_value)
+                 end
+               end
+               return low and round(low, 3) or null
+             end)(),
              -- the contacts after settling, with their normal forces (their sum is grip_force_N)
              contacts = (function()
                local t = {}

@@ -86,6 +86,10 @@ json phys_hold(const HoldResult& h) {
                   {"fail_time", r.fail_time},
                   {"run_time", r.run_time},
                   {"stopped_at_rest", r.stopped_at_rest},
+                  {"capped", r.capped},
+                  // the analytic breakaway: null when it could not be computed or is unbounded
+                  {"predicted", std::isfinite(r.predicted) ? json(r.predicted) : json(nullptr)},
+                  {"predicted_unbounded", std::isinf(r.predicted)},
                   {"wall_ms", r.wall_ms}});
   }
   json q = nullptr;
@@ -105,6 +109,8 @@ json phys_hold(const HoldResult& h) {
           {"settle_speed", h.settle_speed},
           {"settle_angular_speed_deg", h.settle_angular_speed_deg},
           {"grip_force", h.grip_force},
+          {"squeeze_force", h.squeeze_force},
+          {"squeeze_status", h.squeeze_status},
           {"contacts", phys_contacts(h.contacts)},
           {"quality", q},
           {"results", rs},
@@ -143,7 +149,7 @@ std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
 
 #define PHYS_CLOSE_KEYS "pose", "object_pose", "posture", "fingers", "max_step_deg", "touch_tolerance"
 #define PHYS_HOLD_KEYS                                                                                        \
-  "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "settle_time", "gravity_time", \
+  "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "finger_stiffness", "finger_stiffening", "finger_damping_time", "contact_slop", "settle_time", "gravity_time", \
       "ramp_time", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
       "force_ramps", "torque_ramps", "weakest_direction", "decompose", "time_step", "solver_iterations",      \
       "contact_stiffness", "contact_damping", "torsional_friction", "rolling_friction", "hand_density",          \
@@ -168,6 +174,10 @@ HoldOptions phys_hold_options(lua_State* L, int arg) {
   o.thumb_squeeze_force = opt_number(L, arg, "thumb_squeeze_force", o.thumb_squeeze_force);
   o.hold_force = opt_number(L, arg, "hold_force", o.hold_force);
   o.preload_deg = opt_number(L, arg, "preload_deg", o.preload_deg);
+  o.finger_stiffness = opt_number(L, arg, "finger_stiffness", o.finger_stiffness);
+  o.finger_stiffening = opt_number(L, arg, "finger_stiffening", o.finger_stiffening);
+  o.finger_damping_time = opt_number(L, arg, "finger_damping_time", o.finger_damping_time);
+  o.contact_slop = opt_number(L, arg, "contact_slop", o.contact_slop);
   o.settle_time = opt_number(L, arg, "settle_time", o.settle_time);
   o.gravity_time = opt_number(L, arg, "gravity_time", o.gravity_time);
   o.ramp_time = opt_number(L, arg, "ramp_time", o.ramp_time);

@@ -45,6 +45,14 @@ for _, k in ipairs(c.hold.contacts) do sum = sum + k.normal_force_N end
 assert(#c.hold.contacts > 0 and math.abs(sum - c.hold.grip_force_N) < 1e-2 + 1e-3 * c.hold.grip_force_N,
   ("grip %s N, contacts sum to %s N"):format(c.hold.grip_force_N, sum))
 assert(c.hold.grip_effort_N > 0, "grip effort")
+-- the predicted breakaway of each gravity run, and the safety factor: a grasp that holds all six
+-- directions is predicted to hold at least its weight in each
+assert(#c.hold.breakaway == 6, "six gravity runs in hold.breakaway")
+for _, b in ipairs(c.hold.breakaway) do
+  assert(b.kind == "gravity" and b.held == true and type(b.predicted) == "number", "breakaway " .. tostring(b.name))
+end
+assert(type(c.hold.safety_factor_predicted) == "number" and c.hold.safety_factor_predicted >= 1.0,
+  "predicted safety factor " .. tostring(c.hold.safety_factor_predicted))
 assert(type(c.contacts_per_part) == "table" and c.contacts_per_part.palm >= 1, "contacts per part")
 assert(#r.hand_shapes_tried >= 1 and r.hand_shapes_tried[1].why, "the shapes tried")
 -- every candidate that is not ok says why

@@ -92,13 +92,18 @@ TEST(GraspPhysics, PinchClosesOnTheBoxWithoutPassingThrough) {
   EXPECT_LT((world.hand_posture(hand) - c.q).norm(), 1e-12);
 }
 
-// REFERENCE.md s6: a two-pad pinch of a light box holds. thumb and index squeeze the 13 g box
-// (soft skin, position preload): it must settle in place, keep a grip and hold gravity in at
-// least five of the six directions. KNOWN GAP (docs/physics.md "Status"): gravity +y (along
-// the box's free side, the thumb's abduction direction) slides it out after ~0.05 s.
-TEST(GraspPhysics, PinchOfALightBoxHolds) {
+// REFERENCE.md s6: a two-pad pinch of a light box. thumb and index squeeze the 13 g box (soft
+// skin, position preload). Mechanics: a body between two rounded pads can roll on them
+// without sliding, so only the pads' rolling resistance (a soft pad's contact patch moves its
+// centre of pressure) keeps it from tumbling. With 10 mm of rolling resistance the pinch
+// settles in place, keeps a grip and holds gravity in at least five of the six directions
+// (gravity +y, along the box's free side, slides it out); with the default 2 mm the box rolls
+// out while the fingers squeeze (docs/physics.md "Soft-finger torques").
+TEST(GraspPhysics, PinchOfALightBoxNeedsRollingResistance) {
   PinchSetup s;
-  const GraspCheck a = check_grasp(s.model, Eigen::Isometry3d::Identity(), s.q_open, s.box, s.X_WO, s.close, quick_hold());
+  HoldOptions pads = quick_hold();
+  pads.rolling_friction = 0.010;
+  const GraspCheck a = check_grasp(s.model, Eigen::Isometry3d::Identity(), s.q_open, s.box, s.X_WO, s.close, pads);
   const HoldResult& h = a.hold;
   EXPECT_TRUE(h.settled) << "settle " << h.settle_translation * 1000 << " mm " << h.settle_rotation_deg << " deg, speed "
                          << h.settle_speed << " m/s " << h.settle_angular_speed_deg << " deg/s, grip " << h.grip_force << " N";
@@ -110,10 +115,14 @@ TEST(GraspPhysics, PinchOfALightBoxHolds) {
   EXPECT_GE(held, 5);
   EXPECT_EQ(held, h.gravity_held);
   // without the squeeze the same closed hand is a loose cage: it holds less
-  HoldOptions loose = quick_hold();
+  HoldOptions loose = pads;
   loose.squeeze_force = 0.0;
   const HoldResult l = hold_test(s.model, Eigen::Isometry3d::Identity(), a.closed.q, s.box, s.X_WO, a.closed.contacts, loose);
   EXPECT_LT(l.gravity_held, held);
+  // with the default rolling resistance the box tumbles out between the pads
+  const HoldResult r = hold_test(s.model, Eigen::Isometry3d::Identity(), a.closed.q, s.box, s.X_WO, a.closed.contacts, quick_hold());
+  EXPECT_FALSE(r.settled);
+  EXPECT_GT(r.settle_angular_speed_deg, 30.0);
 }
 
 TEST(GraspPhysics, CheckIsDeterministic) {
@@ -654,6 +663,161 @@ TEST(GraspPhysics, BadInputIsRefused) {
   EXPECT_THROW(place_hand(model, model.neutral(), make_box(Eigen::Vector3d(0.03, 0.03, 0.03)),
                           Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero()),
                InputError);
+}
+
+}  // namespace
+}  // namespace gs
+
+namespace gs {
+namespace {
+
+// the run of `name` in a hold result
+const DisturbanceResult& run_named(const HoldResult& h, const std::string& name) {
+  for (const DisturbanceResult& r : h.results)
+    if (r.name == name) return r;
+  ADD_FAILURE() << "no run " << name;
+  return h.results.front();
+}
+
+// mechanics of a power wrap (issue 19 item 3): the planner's small-diameter wrap of a cylinder
+// of radius r = 20 mm (axis z) with total settled normal force F_N resists an axial pull of
+// about mu F_N and a torque about its axis of about mu F_N r (all contacts on the mantle, all
+// slipping together). Measured (2026-12-22, mu 0.4 / 0.64 / 1.0): axial 0.74-0.95 mu F_N (1.0:
+// held at the 40 N cap), torque 0.50-0.79 mu F_N r: not every contact sits on the mantle at r
+// and a ramp ends at 5 mm / 5 deg of motion, after the first contacts slipped. The bounds below
+// are those figures' envelope. The breakaway the settled contacts can balance (predicted: the
+// LP of contact_forces.h within the settled normal forces) agreed with the measured one within
+// 0.94-1.21 for the axial pulls (the wrap tightens under load, so a measured pull may exceed
+// it) and 1.22-1.75 for the torques (predicted above measured): asserted as 0.85-1.3 and
+// 1.0-2.0
+TEST(GraspPhysicsMechanics, PowerWrapResistsAboutMuFnAxiallyAndMuFnRAboutItsAxis) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  double first_axial = 0.0, first_torque = 0.0, last_axial = 0.0, last_torque = 0.0;
+  for (double mu : {0.4, 0.64}) {
+    HoldOptions o;
+    o.object_friction = mu;
+    o.hand_friction = 1.0;
+    o.gravity_tests = false;
+    o.weakest_direction = false;
+    o.max_force = 40.0;
+    o.max_torque = 1.0;
+    const HoldResult h = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+    ASSERT_TRUE(h.settled);
+    const double F_N = h.grip_force, r = 0.02;
+    ASSERT_GT(F_N, 5.0);
+    for (const char* name : {"force +z", "force -z"}) {
+      const DisturbanceResult& d = run_named(h, name);
+      EXPECT_FALSE(d.held) << name << " at mu " << mu;
+      EXPECT_GT(d.held_value, 0.6 * mu * F_N) << name << " at mu " << mu;
+      EXPECT_LT(d.held_value, 1.05 * mu * F_N) << name << " at mu " << mu;
+      EXPECT_GT(d.predicted, 0.85 * d.held_value) << name << " at mu " << mu;
+      EXPECT_LT(d.predicted, 1.3 * d.held_value) << name << " at mu " << mu;
+      last_axial = std::max(last_axial, d.held_value);
+    }
+    for (const char* name : {"torque +z", "torque -z"}) {
+      const DisturbanceResult& d = run_named(h, name);
+      EXPECT_GT(d.held_value, 0.4 * mu * F_N * r) << name << " at mu " << mu;
+      EXPECT_LT(d.held_value, 1.05 * mu * F_N * r) << name << " at mu " << mu;
+      EXPECT_GT(d.predicted, 1.0 * d.held_value) << name << " at mu " << mu;
+      EXPECT_LT(d.predicted, 2.0 * d.held_value) << name << " at mu " << mu;
+      last_torque = std::max(last_torque, d.held_value);
+    }
+    if (mu > 0.5) {
+      // more friction holds more (the spinning and rolling coefficients, combined by bullet as
+      // s_A f_B + s_B f_A, once glued the object to the fingers at ~1 m whatever mu was)
+      EXPECT_GT(last_axial, first_axial * 1.3);
+      EXPECT_GT(last_torque, first_torque * 1.3);
+    } else {
+      first_axial = last_axial;
+      first_torque = last_torque;
+      last_axial = last_torque = 0.0;
+    }
+  }
+}
+
+// a grasp that holds at its mass holds less at a mass well above its breakaway: the same wrap
+// under gravity with the object 30 times heavier than the axial breakaway allows drops
+TEST(GraspPhysicsMechanics, AWrapThatHoldsItsMassDropsWellAboveItsBreakaway) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  HoldOptions o;
+  o.gravity_tests = true;
+  o.force_ramps = o.torque_ramps = o.weakest_direction = false;
+  const HoldResult light = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  EXPECT_GE(light.gravity_held, 5);
+  // heavy: m g = 3 x the grip's mu F_N
+  o.mass = 3.0 * 0.64 * light.grip_force / o.gravity;
+  const HoldResult heavy = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  EXPECT_LE(heavy.gravity_held, 2) << "mass " << o.mass << " kg";
+  EXPECT_FALSE(run_named(heavy, "gravity -z").held);
+}
+
+}  // namespace
+}  // namespace gs
+namespace gs {
+namespace {
+
+// the breakaway values are the physics', not the integrator's: halving the time step or
+// doubling the solver iterations moves every slipping ramp of the wrap by less than 10%
+// (measured 2026-12-22: at most 6% for the step, 4% for the iterations), and what held to the
+// cap still holds
+TEST(GraspPhysicsMechanics, BreakawayMovesLessThanTenPercentWithTheStepOrTheIterations) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  auto run = [&](int variant) {
+    HoldOptions o;
+    o.gravity_tests = false;
+    o.weakest_direction = false;
+    o.max_force = 40.0;
+    o.max_torque = 1.0;
+    if (variant == 1) o.world.time_step = 1.0 / 480.0;
+    if (variant == 2) o.world.solver_iterations = 200;
+    return hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  };
+  const HoldResult base = run(0);
+  int slipping = 0;
+  for (int variant : {1, 2}) {
+    const HoldResult h = run(variant);
+    ASSERT_EQ(h.results.size(), base.results.size());
+    for (size_t i = 0; i < h.results.size(); ++i) {
+      const DisturbanceResult &a = base.results[i], &b = h.results[i];
+      EXPECT_EQ(a.held, b.held) << a.name << " variant " << variant;
+      if (a.held || b.held) continue;
+      ++slipping;
+      EXPECT_NEAR(b.held_value / a.held_value, 1.0, 0.10) << a.name << " variant " << variant;
+    }
+  }
+  EXPECT_GE(slipping, 10);  // the ramps that slip are most of the 12, in both variants
+}
+
+}  // namespace
+}  // namespace gs
+namespace gs {
+namespace {
+
+// the muscle grip (HoldOptions::finger_stiffness > 0) on the planner's wrap of a 40 mm
+// cylinder: the squeeze program balances (status ok) and its forces are pressed through the
+// joints: the settled grip is of the squeeze's order, the wrap settles and holds gravity; with
+// no squeeze force the same springs press nothing
+TEST(GraspPhysics, MuscleGripPressesABalancedSqueezeThroughTheJoints) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  HoldOptions o = gravity_only();
+  o.finger_stiffness = 300.0;
+  o.squeeze_force = 4.0;
+  o.thumb_squeeze_force = 8.0;
+  const HoldResult h = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  EXPECT_EQ(h.squeeze_status, "ok");
+  EXPECT_GT(h.squeeze_force, 4.0);
+  EXPECT_LE(h.squeeze_force, 4.0 * 4 + 8.0 + 1e-6);  // within the fingers' forces
+  EXPECT_TRUE(h.settled) << h.settle_translation * 1000 << " mm";
+  EXPECT_GT(h.grip_force, 0.5 * h.squeeze_force);
+  EXPECT_GE(h.gravity_held, 5);
+  o.squeeze_force = o.thumb_squeeze_force = 0.0;
+  const HoldResult none = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  EXPECT_EQ(none.squeeze_force, 0.0);
+  EXPECT_LT(none.grip_force, 0.25 * h.grip_force);
 }
 
 }  // namespace

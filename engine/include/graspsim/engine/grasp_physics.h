@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -128,20 +129,39 @@ struct HoldOptions {
   double hand_friction = 0.8;  // bullet multiplies the two: mu = 0.64 by default
   bool decompose = true;       // convex pieces for non-convex objects (else one hull)
   ConvexPiecesOptions pieces;
-  // the hold: every joint is held by a stiff position motor whose torque limit is
-  // hold_force x (distance from the joint to its fingertip), at least min_joint_torque.
-  // the skin is compliant (bullet contact stiffness and damping on the hand colliders) and
-  // has torsional friction (soft-finger contacts). the squeeze is a position preload against
-  // the skin: each touching finger flexes (closing coupling ratios) until its deepest contact
-  // would sit squeeze_force / contact_stiffness deeper, so it pushes with ~squeeze_force; no
-  // joint advances more than preload_deg. docs/physics.md explains why a force-controlled
-  // squeeze (saturated motors) threw objects out, and where the numbers come from.
+  // the hold (docs/physics.md "The grip"): every joint has a position motor whose torque limit
+  // is hold_force x (distance from the joint to its fingertip), at least min_joint_torque. the
+  // skin is compliant (bullet contact stiffness and damping on the hand colliders) and has
+  // torsional and rolling friction (soft-finger contacts). the default squeeze is a position
+  // preload against the skin: stiff motors, each touching finger flexes (closing coupling
+  // ratios) until its deepest contact would sit squeeze_force / contact_stiffness deeper, so it
+  // pushes with ~squeeze_force; no joint advances more than preload_deg.
   double hold_force = 10.0;          // N
   double squeeze_force = 2.0;        // N per touching finger (0: no squeeze, a rigid cage)
   double thumb_squeeze_force = -1.0;  // N for the thumb, which opposes the fingers (< 0: squeeze_force)
-  double preload_deg = 5.0;          // deg, largest squeeze advance of a joint
+  double preload_deg = 5.0;          // deg, largest squeeze advance of a joint (position preload)
+  // the muscle grip (finger_stiffness > 0; docs/physics.md "The grip"): every
+  // joint is an implicit spring of stiffness k_tip x lever^2 (N m/rad; lever: the joint to its
+  // fingertip, so that a fingertip pushed along its flexion feels about k_tip N/m), with
+  // k_tip = finger_stiffness + finger_stiffening x the finger's squeeze force, and damping
+  // finger_damping_time x that. the fingers first advance onto the object (until bullet's skin
+  // acts, contact_slop deep), then the joints press the largest squeeze their contacts can
+  // balance (planner/contact_forces.h) within each finger's squeeze force: the grip comes from
+  // the joint torques, the skin only compresses under it. finger_stiffness 0 (the default):
+  // stiff motors and the position preload above. an option, not the default: it throws light
+  // pinches out (measurements in docs/physics.md)
+  double finger_stiffness = 0.0;     // N/m at the fingertip (0: the position preload)
+  double finger_stiffening = 50.0;   // 1/m: N/m more per N of squeeze
+  double finger_damping_time = 0.02;  // s (damping / stiffness)
   double contact_stiffness = 2000.0;  // N/m of the skin (0: rigid contacts); fingertip pulp ~1-3 N/mm
   double contact_damping = 10.0;      // N s/m of the skin
+  // m: overlaps up to this are not pushed apart (bullet's linear slop: a contact acts from this
+  // depth on). the planner accepts 1 mm of skin overlap and the object's hulls carry a 0.5 mm
+  // margin, so a valid grasp starts up to 1.5 mm deep in bullet's geometry; without the slop
+  // the solver pushes those overlaps out at erp x depth / dt (~50 mm/s) and moves light
+  // objects 4-8 mm. < 0 (the default): 1.5 mm with the muscle grip (its fingers first advance
+  // to that depth), 0 with the position preload (whose preload would not reach the skin)
+  double contact_slop = -1.0;
   double torsional_friction = 0.002;  // m: spinning torque limit = this x normal force
   double rolling_friction = 0.002;    // m: rolling torque limit = this x normal force
   double min_joint_torque = 0.05;  // N m
@@ -156,16 +176,18 @@ struct HoldOptions {
   double settle_max_angular_speed_deg = 20.0;
   double gravity_time = 0.5;   // per gravity direction, 1 g = |gravity|
   double gravity = 9.81;       // m/s^2
-  // the ramps (gravity off) rise linearly from 0 and end at the first threshold crossing or at
-  // their maximum, the cap: a ramp still held there ends held, reported as held_value =
-  // max_value ("held at >= max_value"). the rates are max / time: 40 N/s for the forces and
-  // the weakest direction, 2 N m/s for the torques (the rates of the earlier 20 N and 1 N m
-  // over 0.5 s; docs/physics.md "Speed": the force cap went from 20 N to 10 N, the torque ramps
-  // kept their 1 N m, which every wrap slips below)
+  // the ramps (gravity off) rise linearly from 0 and end at the first threshold crossing (the
+  // breakaway) or at their maximum, the cap: a ramp still held there ends held and capped,
+  // held_value = max_value ("held at >= max_value"). the caps: max_force (N) and max_torque
+  // (N m) when > 0; 0 (the default) takes 50 x the object's weight m g for the forces and the
+  // weakest direction's wrench scale, and 50 m g L for the torques (L: the object's largest
+  // distance from its centre of mass to a vertex), the physical limit of issue 19 (no person
+  // holds 50 times an object's weight by its grip). the ramp times stay, so the rates are
+  // cap / time
   double ramp_time = 0.25;        // s, force ramps and the weakest-direction ramp, 0 -> max_force
   double torque_ramp_time = 0.5;  // s, torque ramps, 0 -> max_torque (0: ramp_time)
-  double max_force = 10.0;        // N, cap of the force ramps; wrench scale cap of the weakest ramp
-  double max_torque = 1.0;        // N m, cap of the torque ramps
+  double max_force = 0.0;         // N, cap of the force ramps and scale cap of the weakest ramp (0: 50 m g)
+  double max_torque = 0.0;        // N m, cap of the torque ramps (0: 50 m g L)
   // failure: the object moves more than this relative to the hand
   double max_translation = 0.005;  // m
   double max_rotation_deg = 5.0;
@@ -218,6 +240,13 @@ struct DisturbanceResult {
   double fail_time = -1.0;   // s into the run at which a threshold was exceeded, -1 if held
   double run_time = 0.0;     // s of simulated time the run took
   bool stopped_at_rest = false;  // a gravity run ended early at rest (HoldOptions::stop_at_rest)
+  bool capped = false;           // a ramp held to its end: the breakaway is above max_value
+  // the analytic breakaway along this run's load (planner/contact_forces.h): the largest load
+  // that the settled contacts, within their settled normal forces and friction cones
+  // (soft-finger), can balance; N (force, gravity: along the gravity direction), N m (torque),
+  // the wrench scale (weakest). NaN when it could not be computed (no contacts, solver failed),
+  // +inf when unbounded
+  double predicted = std::numeric_limits<double>::quiet_NaN();
   double wall_ms = 0.0;          // wall time of the run (its world included)
 };
 
@@ -233,6 +262,11 @@ struct HoldResult {
   double settle_speed = 0.0, settle_angular_speed_deg = 0.0;    // at the end, mean over rest_window (m/s, deg/s)
   std::vector<WorldContact> contacts;  // after settling, with normal forces (N)
   double grip_force = 0.0;             // sum of the contact normal forces after settling, N
+  // the muscle grip's planned squeeze: the finger contacts' normal forces of the internal
+  // squeeze the joints press (N, summed), and the status of its program ("ok", "unbounded",
+  // "failed"; empty when nothing was pressed)
+  double squeeze_force = 0.0;
+  std::string squeeze_status;
   std::optional<QualityResult> quality;  // from the closed grasp's contacts (weakest direction)
   std::vector<DisturbanceResult> results;
   // overall

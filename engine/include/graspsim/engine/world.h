@@ -29,6 +29,10 @@ class btRigidBody;
 
 namespace gs {
 
+// m, the collision margin of the object's hulls and meshes and of the palm's hulls: bullet's
+// default 4 cm would swell small objects; the hulls reach this far beyond the exact surface
+constexpr double kWorldHullMargin = 0.0005;
+
 // settings from REFERENCE.md s6 (two-pad pinch tests on this machine): dt = 1/240 s and 50
 // solver iterations held a pinched box at every step size tried; 1/60 with 10 dropped it.
 struct WorldOptions {
