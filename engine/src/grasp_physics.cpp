@@ -835,19 +835,31 @@ void phys_run(const PhysRunContext& ctx, DisturbanceResult& r) {
   if (constant_load && options.stop_at_rest) history.reserve(static_cast<size_t>(ns));
   r.held = true;
   r.fail_time = -1.0;
-  for (int i = 0; i < ns; ++i) {
-    const double s = static_cast<double>(i + 1) / ns;  // ramp fraction at the end of this step
+  // a ramp rises linearly over the run's duration to twice its predicted breakaway (so that
+  // the load is resolved on the scale of the breakaway, whatever the cap), then, if still held,
+  // linearly to the cap over the same duration; without a prediction below the cap, to the cap
+  const int seg = ns;
+  const double knee = (r.kind != DisturbanceKind::kGravity && std::isfinite(r.predicted) && r.predicted > 0.0 &&
+                       2.0 * r.predicted < r.max_value)
+                          ? 2.0 * r.predicted
+                          : r.max_value;
+  const int total = knee < r.max_value ? 2 * seg : seg;
+  auto ramp = [&](int step) {
+    if (step <= seg) return knee * static_cast<double>(step) / seg;
+    return knee + (r.max_value - knee) * static_cast<double>(step - seg) / seg;
+  };
+  for (int i = 0; i < total; ++i) {
+    const double v = ramp(i + 1);  // the load at the end of this step
     switch (r.kind) {
       case DisturbanceKind::kGravity: break;
       case DisturbanceKind::kForce:
-        world.apply_object_wrench(w.obj, s * r.max_value * r.direction_W, Eigen::Vector3d::Zero());
+        world.apply_object_wrench(w.obj, v * r.direction_W, Eigen::Vector3d::Zero());
         break;
       case DisturbanceKind::kTorque:
-        world.apply_object_wrench(w.obj, Eigen::Vector3d::Zero(), s * r.max_value * r.direction_W);
+        world.apply_object_wrench(w.obj, Eigen::Vector3d::Zero(), v * r.direction_W);
         break;
       case DisturbanceKind::kWrench:
-        world.apply_object_wrench(w.obj, s * r.max_value * Eigen::Vector3d(r.wrench_W.head<3>()),
-                                  s * r.max_value * Eigen::Vector3d(r.wrench_W.tail<3>()));
+        world.apply_object_wrench(w.obj, v * Eigen::Vector3d(r.wrench_W.head<3>()), v * Eigen::Vector3d(r.wrench_W.tail<3>()));
         break;
     }
     world.step();
@@ -872,11 +884,12 @@ void phys_run(const PhysRunContext& ctx, DisturbanceResult& r) {
       r.held = false;
       r.fail_time = (i + 1) * dt;
       // the last load that was held (the load before this step)
-      r.held_value = r.kind == DisturbanceKind::kGravity ? 0.0 : r.max_value * static_cast<double>(i) / ns;
+      r.held_value = r.kind == DisturbanceKind::kGravity ? 0.0 : ramp(i);
       // minus the lag of a free body: under a ramp of rate k a free mass m needs
-      // t = (6 m d / k)^(1/3) to move d, by which time the ramp reads k t. without this a
-      // loose object would "hold" ~1 N (27 g box, 20 N in 0.5 s, 5 mm)
-      const double rate = r.max_value / duration;
+      // t = (6 m d / k)^(1/3) to move d, by which time the ramp reads k t (k: the ramp's rate
+      // at the load held). without this a loose object would "hold" ~1 N (27 g box, 20 N in
+      // 0.5 s, 5 mm)
+      const double rate = (i < seg ? knee : r.max_value - knee) / duration;
       double inertia = 0.0, dist = 0.0;
       if (r.kind == DisturbanceKind::kForce) {
         inertia = ctx.mass;
@@ -886,7 +899,8 @@ void phys_run(const PhysRunContext& ctx, DisturbanceResult& r) {
         inertia = a_O.dot(ctx.inertia_O * a_O);
         dist = options.max_rotation_deg * kDeg;
       }
-      if (inertia > 0.0) r.held_value = std::max(0.0, r.held_value - rate * std::cbrt(6.0 * inertia * dist / rate));
+      if (inertia > 0.0 && rate > 0.0)
+        r.held_value = std::max(0.0, r.held_value - rate * std::cbrt(6.0 * inertia * dist / rate));
       break;
     }
   }
@@ -894,18 +908,15 @@ void phys_run(const PhysRunContext& ctx, DisturbanceResult& r) {
   r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// runs the first `count` disturbances of `runs` (each independent) on up to `threads` threads,
-// the calling thread first doing `first` (work that overlaps the runs). a thread takes the next
-// run not yet taken; the results do not depend on which thread ran what
-void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& runs, size_t count, int threads,
-                  const std::function<void()>& first) {
+// runs the first `count` disturbances of `runs` (each independent) on up to `threads` threads.
+// a thread takes the next run not yet taken; the results do not depend on which thread ran what
+void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& runs, size_t count, int threads) {
   const int n = static_cast<int>(std::min(count, runs.size()));
   threads = std::clamp(threads, 1, std::max(1, n));
   std::atomic<int> next{0};
   std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
   auto work = [&](int t) {
     try {
-      if (t == 0) first();
       for (int i = next++; i < n; i = next++) phys_run(ctx, runs[static_cast<size_t>(i)]);
     } catch (const std::exception&) {
       errors[static_cast<size_t>(t)] = std::current_exception();
@@ -1316,13 +1327,10 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     }
     runs_to_do = 0;
   }
-  phys_run_all(ctx, runs, runs_to_do, options.threads,
-               [&] {
-                 if (!contacts_closed.empty()) gather_contacts();
-               });
-  hw.release();  // the settling world is no longer needed
-
-  // the analytic breakaway of every run: the settled contacts, each within its settled normal
+  // the contacts after settling, then the analytic breakaway of every run (the ramps rise on
+  // its scale, phys_run)
+  if (!contacts_closed.empty()) gather_contacts();
+  // the analytic breakaway: the settled contacts, each within its settled normal
   // force, balancing the run's load (contact_forces.h; the same friction and soft-finger pair)
   if (res.settled && !res.contacts.empty()) {
     std::vector<double> bound;
@@ -1345,6 +1353,9 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
       if (b.status == ContactForceStatus::kOk || b.status == ContactForceStatus::kUnbounded) r.predicted = b.value;
     }
   }
+  phys_run_all(ctx, runs, runs_to_do, options.threads);
+  hw.release();  // the settling world is no longer needed
+
   for (DisturbanceResult& r : runs) r.capped = r.kind != DisturbanceKind::kGravity && r.held;
 
   // overall

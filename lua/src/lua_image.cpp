@@ -1,8 +1,14 @@
-// graspsim.image: PNG contact sheets. Thin wrappers over image.h and render.h.
+// graspsim.image: PNG contact sheets and scatter plots. Thin wrappers over image.h, plot.h
+// and render.h.
 #include <graspsim/engine/image.h>
+#include <graspsim/engine/plot.h>
 #include <graspsim/engine/render.h>
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 
 namespace gs::lua {
 namespace {
@@ -35,6 +41,44 @@ int l_image_contact_sheet(lua_State* L) {
   });
 }
 
+// graspsim.image.scatter(out_path, series, {width, height, log, diagonal, title, x_label,
+// y_label}) -> true | nil, message. series: array of {label = s, colour = {r, g, b},
+// points = {{x, y}, ...}}
+int l_image_scatter(lua_State* L) {
+  return fallible(L, [&] {
+    const std::string out = check_string(L, 1);
+    check_table(L, 2);
+    // the series as JSON first: no Lua call below can raise past live C++ objects
+    const nlohmann::json js = to_json(L, 2);
+    std::vector<PlotSeries> series;
+    for (size_t i = 0; js.is_array() && i < js.size(); ++i) {
+      const nlohmann::json& j = js[i];
+      if (!j.is_object() || !j.contains("points") || !j["points"].is_array())
+        throw ArgError(2, "series " + std::to_string(i + 1) + " is not a table with points");
+      PlotSeries ps;
+      if (j.contains("label") && j["label"].is_string()) ps.label = j["label"].get<std::string>();
+      if (j.contains("colour") && j["colour"].is_array())
+        for (size_t c = 0; c < 3 && c < j["colour"].size(); ++c)
+          ps.colour[c] = static_cast<uint8_t>(std::clamp(j["colour"][c].get<double>(), 0.0, 255.0));
+      for (const nlohmann::json& p : j["points"])
+        if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number())
+          ps.xy.push_back({p[0].get<double>(), p[1].get<double>()});
+      series.push_back(std::move(ps));
+    }
+    PlotOptions o;
+    o.width = static_cast<int>(opt_integer(L, 3, "width", o.width));
+    o.height = static_cast<int>(opt_integer(L, 3, "height", o.height));
+    o.log_axes = opt_boolean(L, 3, "log", o.log_axes);
+    o.diagonal = opt_boolean(L, 3, "diagonal", o.diagonal);
+    o.title = opt_string(L, 3, "title", o.title);
+    o.x_label = opt_string(L, 3, "x_label", o.x_label);
+    o.y_label = opt_string(L, 3, "y_label", o.y_label);
+    write_png(scatter_plot(series, o), out);
+    lua_pushboolean(L, 1);
+    return 1;
+  });
+}
+
 // graspsim.image.renderer_started() -> whether this process has made a render context (after
 // that, forked workers must not render: graspsim.parallel)
 int l_image_renderer_started(lua_State* L) {
@@ -43,7 +87,8 @@ int l_image_renderer_started(lua_State* L) {
 }
 
 const luaL_Reg kImageFuncs[] = {
-    {"contact_sheet", l_image_contact_sheet}, {"renderer_started", l_image_renderer_started}, {nullptr, nullptr}};
+    {"contact_sheet", l_image_contact_sheet}, {"scatter", l_image_scatter},
+    {"renderer_started", l_image_renderer_started}, {nullptr, nullptr}};
 
 }  // namespace
 

@@ -682,14 +682,13 @@ const DisturbanceResult& run_named(const HoldResult& h, const std::string& name)
 // mechanics of a power wrap (issue 19 item 3): the planner's small-diameter wrap of a cylinder
 // of radius r = 20 mm (axis z) with total settled normal force F_N resists an axial pull of
 // about mu F_N and a torque about its axis of about mu F_N r (all contacts on the mantle, all
-// slipping together). Measured (2026-12-22, mu 0.4 / 0.64 / 1.0): axial 0.74-0.95 mu F_N (1.0:
-// held at the 40 N cap), torque 0.50-0.79 mu F_N r: not every contact sits on the mantle at r
-// and a ramp ends at 5 mm / 5 deg of motion, after the first contacts slipped. The bounds below
-// are those figures' envelope. The breakaway the settled contacts can balance (predicted: the
-// LP of contact_forces.h within the settled normal forces) agreed with the measured one within
-// 0.94-1.21 for the axial pulls (the wrap tightens under load, so a measured pull may exceed
-// it) and 1.22-1.75 for the torques (predicted above measured): asserted as 0.85-1.3 and
-// 1.0-2.0
+// slipping together). Measured (2026-12-22, mu 0.4 and 0.64, both directions): axial 0.75-1.16
+// mu F_N (the stiff fingers wedge: a pull raises the normal forces above the settled F_N),
+// torque 0.48-0.70 mu F_N r (not every contact sits on the mantle at r, and a ramp ends at 5 mm
+// / 5 deg of motion, after the first contacts slipped): asserted as 0.6-1.25 and 0.4-1.05. The
+// breakaway the settled contacts can balance (predicted: the LP of contact_forces.h within the
+// settled normal forces) was 0.77-1.19 of the measured pulls and 1.22-1.72 of the measured
+// torques (predicted above measured): asserted as 0.7-1.3 and 1.0-2.0
 TEST(GraspPhysicsMechanics, PowerWrapResistsAboutMuFnAxiallyAndMuFnRAboutItsAxis) {
   const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
   ASSERT_TRUE(g.aligned);
@@ -710,8 +709,8 @@ TEST(GraspPhysicsMechanics, PowerWrapResistsAboutMuFnAxiallyAndMuFnRAboutItsAxis
       const DisturbanceResult& d = run_named(h, name);
       EXPECT_FALSE(d.held) << name << " at mu " << mu;
       EXPECT_GT(d.held_value, 0.6 * mu * F_N) << name << " at mu " << mu;
-      EXPECT_LT(d.held_value, 1.05 * mu * F_N) << name << " at mu " << mu;
-      EXPECT_GT(d.predicted, 0.85 * d.held_value) << name << " at mu " << mu;
+      EXPECT_LT(d.held_value, 1.25 * mu * F_N) << name << " at mu " << mu;
+      EXPECT_GT(d.predicted, 0.7 * d.held_value) << name << " at mu " << mu;
       EXPECT_LT(d.predicted, 1.3 * d.held_value) << name << " at mu " << mu;
       last_axial = std::max(last_axial, d.held_value);
     }

@@ -176,16 +176,17 @@ struct HoldOptions {
   double settle_max_angular_speed_deg = 20.0;
   double gravity_time = 0.5;   // per gravity direction, 1 g = |gravity|
   double gravity = 9.81;       // m/s^2
-  // the ramps (gravity off) rise linearly from 0 and end at the first threshold crossing (the
+  // the ramps (gravity off) rise from 0 and end at the first threshold crossing (the
   // breakaway) or at their maximum, the cap: a ramp still held there ends held and capped,
   // held_value = max_value ("held at >= max_value"). the caps: max_force (N) and max_torque
   // (N m) when > 0; 0 (the default) takes 50 x the object's weight m g for the forces and the
   // weakest direction's wrench scale, and 50 m g L for the torques (L: the object's largest
   // distance from its centre of mass to a vertex), the physical limit of issue 19 (no person
-  // holds 50 times an object's weight by its grip). the ramp times stay, so the rates are
-  // cap / time
-  double ramp_time = 0.25;        // s, force ramps and the weakest-direction ramp, 0 -> max_force
-  double torque_ramp_time = 0.5;  // s, torque ramps, 0 -> max_torque (0: ramp_time)
+  // holds 50 times an object's weight by its grip). a ramp rises linearly over its time to twice
+  // its predicted breakaway (DisturbanceResult::predicted), then, still held, over the same
+  // time to the cap: the load is resolved on the scale of the breakaway (docs/physics.md)
+  double ramp_time = 0.5;         // s per segment, force ramps and the weakest-direction ramp
+  double torque_ramp_time = 0.5;  // s per segment, torque ramps (0: ramp_time)
   double max_force = 0.0;         // N, cap of the force ramps and scale cap of the weakest ramp (0: 50 m g)
   double max_torque = 0.0;        // N m, cap of the torque ramps (0: 50 m g L)
   // failure: the object moves more than this relative to the hand
