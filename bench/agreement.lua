@@ -11,7 +11,8 @@
 -- percentile of the factor max(p/m, m/p) (measured > 0); the ROC AUC for "holds all six
 -- gravity directions" of the predicted safety factor and of epsilon (the planned grasp's, at the
 -- pair's friction, for all its variants); Spearman of epsilon
--- against the grasp's smallest measured force breakaway, next to the prediction's; the ten
+-- against the grasp's smallest measured force breakaway, next to the prediction's; Spearman of
+-- the L1 bound (epsilon x the settled normal force) per ramp; the ten
 -- worst disagreements. It writes the scatter plot (log-log) to --plot.
 -- Targets: rho >= 0.8 with the interval's lower end >= 0.7, forces and torques; median factor
 -- <= 1.5.
@@ -78,7 +79,8 @@ local function record(mesh, cand, variant, h)
     local p = r.predicted ~= graspsim.json_null and r.predicted or nil
     if r.kind == "gravity" and p and r.max_value > 0 then safety = math.min(safety or math.huge, p / r.max_value) end
     if h.settled and (r.kind == "force" or r.kind == "torque") and p and not r.capped then
-      local row = { measured = r.held_value, predicted = p, grasp = g, name = r.name }
+      local row = { measured = r.held_value, predicted = p, grasp = g, name = r.name,
+                    l1 = r.predicted_l1 ~= graspsim.json_null and r.predicted_l1 or 0 }
       local t = r.kind == "force" and pairs_f or pairs_t
       t[#t + 1] = row
     end
@@ -158,6 +160,8 @@ for _, set in ipairs { { "forces", pairs_f }, { "torques", pairs_t } } do
   print(("%-8s %6d %6.3f [%.2f, %.2f] %7.3f %8.2f %8.2f %7d %7d %7d %14.3f"):format(set[1], #rows, rho, lo or 0 / 0,
     hi or 0 / 0, tau, med, p90, both, monly, ponly, stats.spearman(pm, pp)))
   ok = ok and rho >= 0.8 and (lo or 0) >= 0.7 and med <= 1.5
+  print(("%-8s the L1 bound (epsilon x settled normal force) against measured: rho %.3f"):format(set[1],
+    stats.spearman(m, column(rows, "l1"))))
 end
 -- holding under gravity: the predicted safety factor against epsilon
 local settled = {}

@@ -1351,6 +1351,11 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
       if (!(w.norm() > 0.0)) continue;
       const ContactForceResult b = breakaway_load(qc_settled, bound, w, fo);
       if (b.status == ContactForceStatus::kOk || b.status == ContactForceStatus::kUnbounded) r.predicted = b.value;
+      if (res.quality && res.quality->status == QualityStatus::kOk) {
+        double total = 0.0;
+        for (double f : bound) total += f;
+        r.predicted_l1 = res.quality->epsilon * total * (r.kind == DisturbanceKind::kTorque ? res.quality->torque_scale : 1.0);
+      }
     }
   }
   phys_run_all(ctx, runs, runs_to_do, options.threads);

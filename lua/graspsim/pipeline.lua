@@ -1308,6 +1308,7 @@ function M.candidate_record(ctx, cand)
                  t[#t + 1] = { kind = d.kind, name = d.name, direction = vec_round(d.direction, 6),
                                held = d.held, measured = d.kind ~= "gravity" and round(d.held_value, 4) or null,
                                predicted = type(d.predicted) == "number" and round(d.predicted, 4) or null,
+                               predicted_l1 = type(d.predicted_l1) == "number" and round(d.predicted_l1, 4) or null,
                                capped = d.capped or false }
                end
                return t

@@ -90,6 +90,7 @@ json phys_hold(const HoldResult& h) {
                   // the analytic breakaway: null when it could not be computed or is unbounded
                   {"predicted", std::isfinite(r.predicted) ? json(r.predicted) : json(nullptr)},
                   {"predicted_unbounded", std::isinf(r.predicted)},
+                  {"predicted_l1", std::isfinite(r.predicted_l1) ? json(r.predicted_l1) : json(nullptr)},
                   {"wall_ms", r.wall_ms}});
   }
   json q = nullptr;

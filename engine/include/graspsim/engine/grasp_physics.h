@@ -248,6 +248,10 @@ struct DisturbanceResult {
   // the wrench scale (weakest). NaN when it could not be computed (no contacts, solver failed),
   // +inf when unbounded
   double predicted = std::numeric_limits<double>::quiet_NaN();
+  // the L1 bound: epsilon x the settled total normal force (N; x the quality's torque scale L
+  // for a torque, N m), the disturbance every direction resists by the L1 grasp wrench space;
+  // NaN without a quality (weakest_direction off, or no contacts)
+  double predicted_l1 = std::numeric_limits<double>::quiet_NaN();
   double wall_ms = 0.0;          // wall time of the run (its world included)
 };
 
