@@ -1318,6 +1318,18 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
                                              std::string(to_string(res.quality->status)) + " " + res.quality->message
                                        : "weakest direction unavailable: no contacts");
   }
+  if (options.force_ramps && options.diagonal_ramps) {
+    for (int sx : {1, -1})
+      for (int sy : {1, -1})
+        for (int sz : {1, -1}) {
+          DisturbanceResult r;
+          r.kind = DisturbanceKind::kForce;
+          r.direction_W = Eigen::Vector3d(sx, sy, sz).normalized();
+          r.name = std::string("force ") + (sx > 0 ? "+x" : "-x") + (sy > 0 ? "+y" : "-y") + (sz > 0 ? "+z" : "-z");
+          r.max_value = max_force;
+          runs.push_back(r);
+        }
+  }
   runs_to_do = runs.size();
   if (!res.settled) {
     // nothing to disturb: the grasp did not even settle

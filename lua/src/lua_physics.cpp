@@ -152,7 +152,7 @@ std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
 #define PHYS_HOLD_KEYS                                                                                        \
   "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "finger_stiffness", "finger_stiffening", "finger_damping_time", "contact_slop", "settle_time", "gravity_time", \
       "ramp_time", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
-      "force_ramps", "torque_ramps", "weakest_direction", "decompose", "time_step", "solver_iterations",      \
+      "force_ramps", "torque_ramps", "weakest_direction", "diagonal_ramps", "decompose", "time_step", "solver_iterations",      \
       "contact_stiffness", "contact_damping", "torsional_friction", "rolling_friction", "hand_density",          \
       "stop_at_rest", "solver_residual", "torque_ramp_time", "warm_start_factor", "friction_warm_start",       \
       "one_sided_motors", "hand_chains", "compact_solver", "threads"
@@ -190,6 +190,7 @@ HoldOptions phys_hold_options(lua_State* L, int arg) {
   o.force_ramps = opt_boolean(L, arg, "force_ramps", o.force_ramps);
   o.torque_ramps = opt_boolean(L, arg, "torque_ramps", o.torque_ramps);
   o.weakest_direction = opt_boolean(L, arg, "weakest_direction", o.weakest_direction);
+  o.diagonal_ramps = opt_boolean(L, arg, "diagonal_ramps", o.diagonal_ramps);
   o.decompose = opt_boolean(L, arg, "decompose", o.decompose);
   o.world.time_step = opt_number(L, arg, "time_step", o.world.time_step);
   o.world.solver_iterations = static_cast<int>(opt_integer(L, arg, "solver_iterations", o.world.solver_iterations));

@@ -132,7 +132,7 @@ TEST(GraspPhysics, CheckIsDeterministic) {
   const GraspCheck b = check_grasp(s.model, Eigen::Isometry3d::Identity(), s.q_open, s.box, s.X_WO, s.close, ho);
   EXPECT_EQ(a.closed.q, b.closed.q);
   EXPECT_EQ(a.hold.settle_translation, b.hold.settle_translation);
-  ASSERT_EQ(a.hold.results.size(), 19u);
+  ASSERT_EQ(a.hold.results.size(), 27u);
   ASSERT_EQ(a.hold.results.size(), b.hold.results.size());
   ASSERT_EQ(a.closed.contacts.size(), b.closed.contacts.size());
   for (size_t i = 0; i < a.closed.contacts.size(); ++i) EXPECT_EQ(a.closed.contacts[i].p_W, b.closed.contacts[i].p_W);
@@ -157,8 +157,8 @@ TEST(GraspPhysics, RunsDoNotDependOnThreadsOrOnTheOtherRuns) {
   HoldOptions grav = two;
   grav.force_ramps = grav.torque_ramps = grav.weakest_direction = false;
   const HoldResult g = hold_test(s.model, Eigen::Isometry3d::Identity(), a.closed.q, s.box, s.X_WO, a.closed.contacts, grav);
-  ASSERT_EQ(a.hold.results.size(), 19u);
-  ASSERT_EQ(b.results.size(), 19u);
+  ASSERT_EQ(a.hold.results.size(), 27u);
+  ASSERT_EQ(b.results.size(), 27u);
   ASSERT_EQ(g.results.size(), 6u);
   for (size_t i = 0; i < 19; ++i) {
     const DisturbanceResult &x = a.hold.results[i], &y = b.results[i];
@@ -265,7 +265,7 @@ TEST(GraspPhysics, ARampStopsAtItsCapOrAtTheFirstSlip) {
   ho.ramp_time = 0.1;
   const HoldResult r = hold_test(model, X_WH, model.posture("flat"), box, X_WO, {}, ho);
   ASSERT_TRUE(r.settled);
-  ASSERT_EQ(r.results.size(), 6u);
+  ASSERT_EQ(r.results.size(), 14u);  // the 6 axes, then the 8 diagonals
   const DisturbanceResult& down = r.results[5];  // force -z (order +x, -x, +y, -y, +z, -z)
   const DisturbanceResult& up = r.results[4];
   ASSERT_EQ(down.name, "force -z");
@@ -457,7 +457,7 @@ void expect_same_runs(const HoldResult& a, const HoldResult& b) {
   EXPECT_EQ(a.grip_force, b.grip_force);
   EXPECT_EQ(a.settle_translation, b.settle_translation);
   ASSERT_EQ(a.results.size(), b.results.size());
-  ASSERT_GE(a.results.size(), 19u);
+  ASSERT_GE(a.results.size(), 27u);
   for (size_t i = 0; i < a.results.size(); ++i) {
     EXPECT_EQ(a.results[i].held, b.results[i].held) << a.results[i].name;
     EXPECT_EQ(a.results[i].held_value, b.results[i].held_value) << a.results[i].name;
@@ -770,6 +770,9 @@ TEST(GraspPhysicsMechanics, BreakawayMovesLessThanTenPercentWithTheStepOrTheIter
     o.weakest_direction = false;
     o.max_force = 40.0;
     o.max_torque = 1.0;
+    // the axis ramps: a diagonal's breakaway lies at this test's 40 N cap, held in one variant
+    // and slipping at 39.9 N in the other
+    o.diagonal_ramps = false;
     if (variant == 1) o.world.time_step = 1.0 / 480.0;
     if (variant == 2) o.world.solver_iterations = 200;
     return hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);

@@ -193,6 +193,9 @@ struct HoldOptions {
   double max_translation = 0.005;  // m
   double max_rotation_deg = 5.0;
   bool gravity_tests = true, force_ramps = true, torque_ramps = true, weakest_direction = true;
+  // with the force ramps, 8 more along the cube's diagonals (+-1, +-1, +-1) / sqrt(3), after the
+  // weakest direction (the force ramps' cap and time)
+  bool diagonal_ramps = true;
   // speed (docs/physics.md "Speed"). a gravity run ends early, held, once the object is at
   // rest: after rest_min_time (s), when its largest displacement plus 3x the drift over the
   // last rest_window (s) extrapolated over the rest of the run stays below half the thresholds
