@@ -3,10 +3,13 @@
 -- graspsim hold MESH [--grasp NAME] [--pose x,y,z,roll,pitch,yaw | --approach dx,dy,dz [--roll DEG]]
 --                    [--units m|cm|mm|in] [--scale S] [--fingers thumb,index,...] [--density KG_M3 | --mass KG]
 --                    [--friction MU] [--out DIR] [--size PX]
--- The object sits at the origin. --grasp names the start posture ("open", the default: fingers
--- extended, thumb in opposition; or any posture of the hand model, e.g. "pinch"). The wrist pose
--- is --pose (metres, degrees: X_WH = T(x,y,z) Rz(yaw) Ry(pitch) Rx(roll)) or, by default,
--- placed automatically with the palm facing along --approach (default 0,0,-1: from above).
+-- The object sits at the origin. Without --pose, --approach and --grasp the grasp is the
+-- planner's best (graspsim plan's stages without its hold test: the hand shape, the wrist pose
+-- and the closed posture) and the hold test is the plan's, in full (the same friction, soft
+-- finger and grip). --grasp names a start posture instead ("open": fingers extended, thumb in
+-- opposition; or any posture of the hand model, e.g. "pinch"); the wrist pose is then --pose
+-- (metres, degrees: X_WH = T(x,y,z) Rz(yaw) Ry(pitch) Rx(roll)) or placed with the palm facing
+-- along --approach (default 0,0,-1: from above).
 -- Prints a table of the hold test and writes DIR/hold.json and DIR/hold.png (the closed grasp,
 -- contacts in red with their normals).
 local args = require "graspsim.args"
@@ -38,8 +41,11 @@ end
 local mesh, err = graspsim.mesh.load(rest[1], { scale = pipeline_units[opt.units or "m"] * (opt.scale or 1.0) })
 if not mesh then graspsim.usage_error(err) end
 local hand = assert(graspsim.hand.load{})
+local planned = not (opt.pose or opt.approach or opt.grasp or opt.fingers)
 local q0
-if not opt.grasp or opt.grasp == "open" then
+if planned then
+  q0 = nil
+elseif not opt.grasp or opt.grasp == "open" then
   q0 = graspsim.physics.open_posture(hand)
 else
   local msg
@@ -48,7 +54,9 @@ else
 end
 
 local pose
-if opt.pose then
+if planned then
+  pose = nil
+elseif opt.pose then
   local p = numbers(opt.pose, 6, "pose")
   local cr, sr = math.cos(p[4] * deg), math.sin(p[4] * deg)
   local cp, sp = math.cos(p[5] * deg), math.sin(p[5] * deg)
@@ -72,11 +80,36 @@ end
 local out = opt.out or "out/hold"
 assert(graspsim.mkdir_p(out))
 local t0 = graspsim.clock()
-local r = graspsim.physics.check(hand, mesh, {
-  pose = pose, posture = q0, fingers = fingers, density = opt.density, mass = opt.mass, friction = opt.friction,
-})
+local r, c, h
+if planned then
+  -- the planner's best candidate, held with the plan's full hold test
+  local pipeline = require "graspsim.pipeline"
+  local ctx = pipeline.setup({})
+  hand = ctx.hand
+  local object = pipeline.object(ctx, mesh, { density = opt.density, mass = opt.mass, friction = opt.friction })
+  local plan = pipeline.plan(ctx, object, { hold = "none", k = 1 })
+  local cand = plan.candidates[1]
+  if not cand or not cand.closed then
+    io.stderr:write(("graspsim hold: %s: the planner found no grasp to hold (%s); give --grasp, --pose or --approach\n"):format(
+      rest[1], tostring(plan.message)))
+    os.exit(1)
+  end
+  print(("grasp: the planner's best, %s (%s)"):format(tostring(cand.shape), cand.status))
+  pose = cand.X_OH
+  local held = pipeline.hold(ctx, object, cand, { tests = "full" })
+  if held.status ~= "ok" then
+    io.stderr:write(("graspsim hold: %s: %s\n"):format(rest[1], tostring(held.reason)))
+    os.exit(1)
+  end
+  c, h = cand.closed, held.physics
+  r = { closed = c, hold = h }
+else
+  r = graspsim.physics.check(hand, mesh, {
+    pose = pose, posture = q0, fingers = fingers, density = opt.density, mass = opt.mass, friction = opt.friction,
+  })
+  c, h = r.closed, r.hold
+end
 local wall = graspsim.clock() - t0
-local c, h = r.closed, r.hold
 
 print(("mesh %s: mass %.3f kg, %d convex pieces, friction %.2f (hand x object)"):format(rest[1], h.mass,
   h.convex_pieces, h.friction))

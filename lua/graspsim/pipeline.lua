@@ -570,7 +570,8 @@ local function hold_summary(h, seconds)
            holds_gravity_all = h.holds_gravity_all, gravity = gravity,
            min_force_held = h.min_force_held, min_torque_held = h.min_torque_held,
            weakest_held = h.weakest_held, grip_force = h.grip_force, results = h.results,
-           friction = h.friction, contacts = h.contacts, warnings = h.warnings, seconds = seconds }
+           friction = h.friction, contacts = h.contacts, warnings = h.warnings, seconds = seconds,
+           physics = h }  -- the whole graspsim.physics.hold result (not written to the report)
 end
 
 -- -> cand.hold = {status ("ok" | "skipped"), gravity_held (0..6), holds_gravity_all, ...}
