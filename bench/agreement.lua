@@ -120,11 +120,7 @@ for _, m in ipairs(meshes) do
   io.stderr:write(("agreement: %s done, %d grasps, %.0f s\n"):format(m.name, #grasps, graspsim.clock() - t0))
 end
 
-local function column(rows, key)
-  local out = {}
-  for i, r in ipairs(rows) do out[i] = r[key] end
-  return out
-end
+local column = stats.column
 -- max(p/m, m/p): 1 when both are 0 (neither resists), +inf when one of them is 0
 local function factor(r)
   if r.measured <= 0 and r.predicted <= 0 then return 1 end

@@ -931,13 +931,18 @@ void phys_run_all(const PhysRunContext& ctx, std::vector<DisturbanceResult>& run
     if (e) std::rethrow_exception(e);
 }
 
-// the contact's speed into the object (m/rad) when joint j turns: n . (axis_j x (p - o_j)),
-// the joint's column of the contact's jacobian along its normal (st at the hand's posture)
+// the jacobian (hand frame, 3 x joints) of the contact point on its link (st at the hand's
+// posture): column j is the point's velocity per unit turn of joint j, 0 for a joint that does
+// not move the link
+Eigen::Matrix3Xd phys_contact_jacobian(const HandModel& model, const KinematicState& st, const Eigen::Isometry3d& X_HW,
+                                       const WorldContact& c) {
+  return point_jacobian_B(model.tree, st, c.link, X_HW * c.p_W);
+}
+
+// the contact's speed into the object (m/rad) when joint j turns: n . J_c column j
 double phys_contact_speed(const HandModel& model, const KinematicState& st, const Eigen::Isometry3d& X_HW,
                           const WorldContact& c, int j) {
-  const Eigen::Vector3d p_H = X_HW * c.p_W, n_H = X_HW.linear() * c.n_W.normalized();
-  const Eigen::Vector3d axis = model.tree.joints[static_cast<size_t>(j)].sign * st.X_BJ[static_cast<size_t>(j)].linear().col(2);
-  return n_H.dot(axis.cross(p_H - st.X_BJ[static_cast<size_t>(j)].translation()));
+  return (X_HW.linear() * c.n_W.normalized()).dot(phys_contact_jacobian(model, st, X_HW, c).col(j));
 }
 
 // palm links: the palm frame and the links that carry only palm prisms (the ring and little
@@ -1062,12 +1067,10 @@ PhysSqueeze phys_squeeze(const HandModel& model, const Eigen::Isometry3d& X_WH, 
   for (size_t i = 0; i < cs.size(); ++i) {
     if (!phys_pressed(model, cs[i])) continue;
     out.normal_force += sq.fn[i];
-    const Eigen::Vector3d p_H = X_HW * cs[i].p_W, f_H = X_HW.linear() * sq.f[i];
-    for (int j = 0; j < n; ++j) {
-      if (!joint_moves_link(model.tree, j, cs[i].link)) continue;
-      const Eigen::Vector3d axis = model.tree.joints[static_cast<size_t>(j)].sign * st.X_BJ[static_cast<size_t>(j)].linear().col(2);
-      out.tau[j] += f_H.dot(axis.cross(p_H - st.X_BJ[static_cast<size_t>(j)].translation()));
-    }
+    const Eigen::Vector3d f_H = X_HW.linear() * sq.f[i];
+    const Eigen::Matrix3Xd J = phys_contact_jacobian(model, st, X_HW, cs[i]);
+    for (int j = 0; j < n; ++j)
+      if (joint_moves_link(model.tree, j, cs[i].link)) out.tau[j] += f_H.dot(J.col(j));
   }
   return out;
 }

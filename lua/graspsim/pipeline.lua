@@ -16,6 +16,7 @@ local la = require "graspsim.linalg"
 
 local M = {}
 local parallel = require "graspsim.parallel"
+local stats = require "graspsim.stats"
 
 local function clock() return graspsim.clock() end
 
@@ -1223,12 +1224,6 @@ end
 -- ---------------------------------------------------------------------------------------------
 -- the report (report.json, report.html, one PNG per candidate, a contact sheet), atomic
 
-local function names_of(list, field)
-  local t = {}
-  for i, v in ipairs(list) do t[i] = v[field] end
-  return t
-end
-
 local function round(x, digits)
   local m = 10 ^ (digits or 6)
   return math.floor(x * m + 0.5) / m
@@ -1245,8 +1240,8 @@ local function ms(s) return s and round(s * 1000, 2) or graspsim.json_null end
 -- the JSON record of one candidate
 function M.candidate_record(ctx, cand)
   local null = graspsim.json_null
-  local hand_joints = names_of(ctx.hand:joints(), "name")
-  local body_joints = names_of(ctx.body:joints(), "name")
+  local hand_joints = stats.column(ctx.hand:joints(), "name")
+  local body_joints = stats.column(ctx.body:joints(), "name")
   local function named(names, q)
     if not q then return null end
     local t = {}

@@ -1,5 +1,5 @@
 -- graspsim.stats: summary statistics for benchmarks and reports (pure Lua): the median and
--- percentiles, ranks, Spearman's rho, Kendall's tau-b, the ROC AUC and a seeded bootstrap.
+-- percentiles, a table column, ranks, Spearman's rho, Kendall's tau-b, the ROC AUC and a seeded bootstrap.
 local M = {}
 
 local function sorted(t)
@@ -7,6 +7,13 @@ local function sorted(t)
   for i, v in ipairs(t) do s[i] = v end
   table.sort(s)
   return s
+end
+
+-- the values of field `key` of every row of an array of tables, in order
+function M.column(rows, key)
+  local out = {}
+  for i, r in ipairs(rows) do out[i] = r[key] end
+  return out
 end
 
 -- the median of an array of numbers (nil for an empty one); the array is not changed

@@ -77,10 +77,15 @@ bool joint_moves_link(const KinematicTree& tree, int joint, int link) {
 
 Eigen::Matrix3Xd point_jacobian(const KinematicTree& tree, const KinematicState& state,
                                 int link, const Eigen::Vector3d& p_L) {
+  if (link < 0) return Eigen::Matrix3Xd::Zero(3, tree.num_joints());
+  return point_jacobian_B(tree, state, link, state.X_BL[link] * p_L);
+}
+
+Eigen::Matrix3Xd point_jacobian_B(const KinematicTree& tree, const KinematicState& state, int link,
+                                  const Eigen::Vector3d& p_B) {
   const int n = tree.num_joints();
   Eigen::Matrix3Xd J = Eigen::Matrix3Xd::Zero(3, n);
   if (link < 0) return J;
-  const Eigen::Vector3d p_B = state.X_BL[link] * p_L;
   // walk from the link up to the base through its ancestors
   for (int k = link; k >= 0; k = tree.joints[k].parent) {
     const Eigen::Vector3d z = state.X_BJ[k].linear().col(2);

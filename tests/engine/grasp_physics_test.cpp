@@ -395,6 +395,16 @@ struct AlignedGrasp {
     closed = close_hand(world, hand, obj, q_shape);
     aligned = true;
   }
+  // the closed posture with the closing joints (MCP, PIP, DIP, IP flexion; not the
+  // carpometacarpal ones) flexed `deg` further, clamped to the limits: the fingers press in
+  Eigen::VectorXd pressed_in(double deg) const {
+    Eigen::VectorXd q = closed.q;
+    for (int j = 0; j < model.num_joints(); ++j) {
+      const std::string& l = model.labels[j];
+      if (l.find("cmc") == std::string::npos && l.find("flexion") != std::string::npos) q[j] += deg * kDeg;
+    }
+    return model.clamp(q);
+  }
   // the closed posture with every flexion joint opened by `deg` (clamped to the limits)
   Eigen::VectorXd opened(double deg) const {
     Eigen::VectorXd q = closed.q;
@@ -519,12 +529,7 @@ TEST(GraspPhysics, FingersThatStartInsideOpenBeforeTheyClose) {
   const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
   ASSERT_TRUE(g.aligned);
   // 20 deg more flexion of the closing joints (MCP, PIP, DIP, IP): the fingers press in
-  Eigen::VectorXd q_in = g.closed.q;
-  for (int j = 0; j < g.model.num_joints(); ++j) {
-    const std::string& l = g.model.labels[j];
-    if (l.find("cmc") == std::string::npos && l.find("flexion") != std::string::npos) q_in[j] += 20.0 * kDeg;
-  }
-  q_in = g.model.clamp(q_in);
+  const Eigen::VectorXd q_in = g.pressed_in(20.0);
   World world;
   const int hand = world.add_hand(g.model, g.X_WH);
   const int obj = world.add_object(g.mesh);
@@ -543,12 +548,7 @@ TEST(GraspPhysics, FingersThatStartInsideOpenBeforeTheyClose) {
 TEST(GraspPhysics, NonClosingFingersOnlyOpenAndTheDipFollowsThePip) {
   const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
   ASSERT_TRUE(g.aligned);
-  Eigen::VectorXd q_in = g.closed.q;
-  for (int j = 0; j < g.model.num_joints(); ++j) {
-    const std::string& l = g.model.labels[j];
-    if (l.find("cmc") == std::string::npos && l.find("flexion") != std::string::npos) q_in[j] += 20.0 * kDeg;
-  }
-  q_in = g.model.clamp(q_in);
+  const Eigen::VectorXd q_in = g.pressed_in(20.0);
   World world;
   const int hand = world.add_hand(g.model, g.X_WH);
   const int obj = world.add_object(g.mesh);

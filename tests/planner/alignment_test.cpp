@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "planner_fixtures.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,14 +22,8 @@ namespace {
 
 using Eigen::Vector3d;
 
-const HandModel& hand() {
-  static const HandModel h = load_hand_model(HandSide::kRight, HandSize{});
-  return h;
-}
-const GraspDatabase& db() {
-  static const GraspDatabase d = load_grasp_database(default_grasp_database_path(), hand());
-  return d;
-}
+using test::db;
+using test::hand;
 
 Eigen::Isometry3d some_pose() {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "planner_fixtures.h"
+
 #include <algorithm>
 #include <limits>
 
@@ -14,10 +16,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-const HandModel& hand() {
-  static const HandModel h = load_hand_model(HandSide::kRight, HandSize{});
-  return h;
-}
+using test::hand;
 
 // the palmar face of the rigid palm prisms lies at z_H = -0.19 hand breadth (models/hand.json)
 double palmar_z() { return -0.19 * hand().size.breadth; }

@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "planner_fixtures.h"
+
 #include <algorithm>
 
 namespace gs {
@@ -14,10 +16,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-const HandModel& hand() {
-  static const HandModel h = load_hand_model(HandSide::kRight, HandSize{});
-  return h;
-}
+using test::hand;
 
 // the flat hand over a slab whose top is d below the palm's palmar face (d < 0: pressed in)
 struct Scene {

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "planner_fixtures.h"
+
 #include <cstdio>
 #include <random>
 #include <string>
@@ -15,14 +17,8 @@ namespace {
 
 using Eigen::Vector3d;
 
-const HandModel& hand() {
-  static const HandModel h = load_hand_model(HandSide::kRight, HandSize{});
-  return h;
-}
-const GraspDatabase& db() {
-  static const GraspDatabase d = load_grasp_database(default_grasp_database_path(), hand());
-  return d;
-}
+using test::db;
+using test::hand;
 
 int rank_of(const std::vector<GraspMatch>& r, const std::string& name) {
   for (size_t i = 0; i < r.size(); ++i) {

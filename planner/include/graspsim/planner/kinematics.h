@@ -70,6 +70,9 @@ Eigen::Vector3d point_position(const KinematicState& state, int link,
 // column j is sign_j * z_j x (p - o_j) for every ancestor joint j of the link, 0 otherwise.
 Eigen::Matrix3Xd point_jacobian(const KinematicTree& tree, const KinematicState& state,
                                 int link, const Eigen::Vector3d& p_L);
+// the same Jacobian for the point p_B given in frame B (moving with link `link`)
+Eigen::Matrix3Xd point_jacobian_B(const KinematicTree& tree, const KinematicState& state, int link,
+                                  const Eigen::Vector3d& p_B);
 
 // true when joint j is link or an ancestor of link (a joint that moves it)
 bool joint_moves_link(const KinematicTree& tree, int joint, int link);
