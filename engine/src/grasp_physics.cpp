@@ -573,6 +573,9 @@ void phys_check_options(const HoldOptions& o) {
   nonneg(o.finger_stiffness, "finger_stiffness");
   nonneg(o.finger_stiffening, "finger_stiffening");
   if (!std::isfinite(o.contact_slop)) throw InputError("hold option contact_slop is not finite");
+  if (!o.one_sided_motors && o.finger_stiffness > 0.0)
+    throw InputError("hold option one_sided_motors = false needs finger_stiffness = 0 (bullet's motors have no springs), got " +
+                     format_number(o.finger_stiffness));
   nonneg(o.finger_damping_time, "finger_damping_time");
   nonneg(o.torsional_friction, "torsional_friction");
   nonneg(o.rolling_friction, "rolling_friction");
@@ -698,7 +701,6 @@ struct PhysHoldWorld {
   void drive(const Eigen::VectorXd& q, const Eigen::VectorXd& torque, const Eigen::VectorXd& stiffness = {},
              const Eigen::VectorXd& damping = {}) {
     if (!one_sided) {
-      if (stiffness.size() > 0) throw InputError("hold option one_sided_motors = false needs finger_stiffness = 0");
       world->set_hand_motors(hand, q, torque);
       return;
     }

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # graspsim.stats on cases with known answers: ranks with ties, Spearman, Kendall's tau-b, the
-# ROC AUC, percentiles, the seeded generator (the same stream for the same seed) and the
-# bootstrap interval (around the statistic, inside [-1, 1])
+# ROC AUC, percentiles, a table column, the seeded generator (the same stream for the same
+# seed) and the bootstrap interval (around the statistic, inside [-1, 1]); and
+# graspsim.image.scatter, which the benchmarks plot with: a PNG, or nil and a message
 set -u
 exe=$1 out=$2
 mkdir -p "$out"
-cat >"$out/stats.lua" <<'LUA'
+cat >"$out/stats.lua" <<LUA
 local s = require "graspsim.stats"
 local function near(a, b, what) assert(math.abs(a - b) < 1e-12, ("%s: %s, expected %s"):format(what, a, b)) end
 local r = s.ranks { 10, 20, 20, 5 }
@@ -26,6 +27,16 @@ for i = 1, 50 do x[i] = i; y[i] = i + 20 * g() end
 local rho = s.spearman(x, y)
 local lo, hi = s.bootstrap(s.spearman, x, y, 300, 0.95, s.generator(2))
 assert(lo <= rho and rho <= hi and lo >= -1 and hi <= 1 and hi - lo < 0.5, ("bootstrap %s [%s, %s]"):format(rho, lo, hi))
+local col = s.column({ { a = 1 }, { a = 5 }, { a = 3 } }, "a")
+assert(#col == 3 and col[2] == 5, "column")
+local png = "$out/scatter.png"
+assert(graspsim.image.scatter(png, { { label = "x", colour = { 200, 0, 0 }, points = { { 1, 2 }, { 3, 4 } } } },
+  { title = "t", x_label = "m", y_label = "p" }))
+local f = assert(io.open(png, "rb"))
+assert(f:read(8) == "\137PNG\r\n\26\n", "not a PNG")
+f:close()
+local ok, msg = graspsim.image.scatter("$out/none.png", { { points = { { -1, 2 } } } })
+assert(ok == nil and tostring(msg):find("no point to plot"), "an empty plot: " .. tostring(msg))
 print("ok")
 LUA
 "$exe" run "$out/stats.lua" || { echo "FAIL: stats" >&2; exit 1; }

@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
@@ -271,6 +272,8 @@ TEST(GraspPhysics, ARampStopsAtItsCapOrAtTheFirstSlip) {
   ASSERT_EQ(down.name, "force -z");
   ASSERT_EQ(up.name, "force +z");
   EXPECT_TRUE(down.held) << down.translation * 1000 << " mm";
+  EXPECT_TRUE(down.capped);
+  EXPECT_FALSE(up.capped);
   EXPECT_EQ(down.held_value, 3.0);
   EXPECT_EQ(down.max_value, 3.0);
   EXPECT_NEAR(down.run_time, 0.1, 1e-9);
@@ -660,6 +663,13 @@ TEST(GraspPhysics, BadInputIsRefused) {
   EXPECT_THROW(hold_test(model, Eigen::Isometry3d::Identity(), model.neutral(), make_box(Eigen::Vector3d(0.03, 0.03, 0.03)),
                          Eigen::Isometry3d::Identity(), {}, ho),
                InputError);
+  // the muscle grip's springs exist only in our one-sided motors
+  HoldOptions springs;
+  springs.finger_stiffness = 300.0;
+  springs.one_sided_motors = false;
+  EXPECT_THROW(hold_test(model, Eigen::Isometry3d::Identity(), model.neutral(), make_box(Eigen::Vector3d(0.03, 0.03, 0.03)),
+                         Eigen::Isometry3d::Identity(), {}, springs),
+               InputError);
   EXPECT_THROW(place_hand(model, model.neutral(), make_box(Eigen::Vector3d(0.03, 0.03, 0.03)),
                           Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero()),
                InputError);
@@ -820,6 +830,38 @@ TEST(GraspPhysics, MuscleGripPressesABalancedSqueezeThroughTheJoints) {
   const HoldResult none = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
   EXPECT_EQ(none.squeeze_force, 0.0);
   EXPECT_LT(none.grip_force, 0.25 * h.grip_force);
+}
+
+}  // namespace
+}  // namespace gs
+
+namespace gs {
+namespace {
+
+// the full test's caps and L1 bounds: with max_force and max_torque 0 (the defaults) the ramps
+// end at 50 m g and 50 m g L; every run's predicted_l1 is epsilon x the settled normal forces
+// (x the torque scale L for a torque); without the weakest direction (no quality) there is none
+TEST(GraspPhysics, DefaultCapsAreFiftyTimesTheWeightAndTheL1BoundIsEpsilonTimesTheGrip) {
+  const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
+  ASSERT_TRUE(g.aligned);
+  HoldOptions o;
+  o.gravity_tests = false;
+  const HoldResult h = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  ASSERT_TRUE(h.settled);
+  ASSERT_TRUE(h.quality && h.quality->status == QualityStatus::kOk);
+  double total = 0.0;
+  for (const WorldContact& c : h.contacts) total += std::max(0.0, c.normal_force);
+  const double w = h.mass * o.gravity;
+  for (const DisturbanceResult& r : h.results) {
+    const double L = r.kind == DisturbanceKind::kTorque ? h.quality->torque_scale : 1.0;
+    EXPECT_NEAR(r.predicted_l1, h.quality->epsilon * total * L, 1e-9 * total) << r.name;
+    const double cap = r.kind == DisturbanceKind::kTorque ? 50.0 * w * h.quality->torque_scale : 50.0 * w;
+    EXPECT_NEAR(r.max_value, cap, 1e-9) << r.name;
+    EXPECT_TRUE(std::isfinite(r.predicted)) << r.name;
+  }
+  o.weakest_direction = false;
+  const HoldResult n = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
+  for (const DisturbanceResult& r : n.results) EXPECT_TRUE(std::isnan(r.predicted_l1)) << r.name;
 }
 
 }  // namespace
