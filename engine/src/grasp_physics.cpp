@@ -337,14 +337,7 @@ ClosedGrasp close_hand(World& world, int hand, int object, const Eigen::VectorXd
       double opened = 0.0;
       double pen = pen0;
       for (int it = 0; it < options.max_iterations && pen > tol; ++it) {
-        bool moved = false;
-        for (size_t k = 0; k < ch.joints.size(); ++k) {
-          const int j = ch.joints[k];
-          const double before = q[j];
-          q[j] = std::max(model.tree.joints[j].lower, q[j] - ch.ratio[k] * 0.5 * options.max_step_deg * kDeg);
-          moved = moved || q[j] < before;
-        }
-        if (!moved) break;
+        if (!flex_finger(model, ch, -0.5 * options.max_step_deg * kDeg, &q)) break;
         opened += 0.5 * options.max_step_deg;
         pen = deepest().first;
       }
@@ -592,6 +585,7 @@ void phys_check_options(const HoldOptions& o) {
   pos(o.gravity_time, "gravity_time");
   pos(o.gravity, "gravity");
   pos(o.ramp_time, "ramp_time");
+  pos(o.ramp_time_step, "ramp_time_step");
   nonneg(o.torque_ramp_time, "torque_ramp_time");
   nonneg(o.max_force, "max_force");
   nonneg(o.max_torque, "max_torque");
@@ -822,11 +816,13 @@ double phys_run_duration(const HoldOptions& o, DisturbanceKind k) {
 // ramp ends at the first threshold crossing.
 void phys_run(const PhysRunContext& ctx, DisturbanceResult& r) {
   const auto t0 = std::chrono::steady_clock::now();
-  const HoldOptions& options = *ctx.options;
+  const bool constant_load = r.kind == DisturbanceKind::kGravity;
+  // the ramps step at ramp_time_step
+  HoldOptions options = *ctx.options;
+  if (!constant_load) options.world.time_step = options.ramp_time_step;
   PhysHoldWorld w = phys_hold_world(*ctx.model, ctx.X_WH, ctx.q_ref, *ctx.object, ctx.X_ref, *ctx.pieces, options);
   World& world = *w.world;
   w.drive(ctx.target, ctx.torque, ctx.stiffness, ctx.damping);
-  const bool constant_load = r.kind == DisturbanceKind::kGravity;
   if (constant_load) world.set_gravity(options.gravity * r.direction_W);
   const double dt = options.world.time_step;
   auto steps = [&](double t) { return std::max(1, static_cast<int>(std::lround(t / dt))); };
@@ -996,14 +992,15 @@ Eigen::VectorXd phys_touch_advance(const HandModel& model, const Eigen::Isometry
 // further into the object, so that the skin pushes with about that force; no joint advances
 // more than preload_deg
 Eigen::VectorXd phys_preload_targets(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q,
-                                     const std::vector<WorldContact>& contacts, const HoldOptions& o) {
+                                     const std::vector<WorldContact>& contacts,
+                                     const std::array<double, kNumFingers>& finger_force, const HoldOptions& o) {
   KinematicState st;
   forward_kinematics(model.tree, q, &st);
   const Eigen::Isometry3d X_HW = X_WH.inverse();
   Eigen::VectorXd target = q;
   const auto chains = phys_chains(model, ClosingCoupling{});
   for (int f = 0; f < kNumFingers; ++f) {
-    const double force = o.contact_stiffness > 0.0 ? phys_finger_force(o, f) / o.contact_stiffness : 0.0;
+    const double force = o.contact_stiffness > 0.0 ? finger_force[static_cast<size_t>(f)] / o.contact_stiffness : 0.0;
     if (!(force > 0.0)) continue;
     // the skin acts from contact_slop deep in bullet's geometry (the exact surface + the margin)
     const double depth = force + std::max(0.0, phys_contact_slop(o) - kWorldHullMargin);
@@ -1037,6 +1034,7 @@ Eigen::VectorXd phys_preload_targets(const HandModel& model, const Eigen::Isomet
 struct PhysSqueeze {
   Eigen::VectorXd tau;
   double normal_force = 0.0;  // N, the finger contacts' normal forces summed
+  std::array<double, kNumFingers> finger_force{};  // N, the same per finger
   std::string status;         // the program's status, empty when nothing was pressed
 };
 PhysSqueeze phys_squeeze(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q,
@@ -1069,6 +1067,7 @@ PhysSqueeze phys_squeeze(const HandModel& model, const Eigen::Isometry3d& X_WH, 
   for (size_t i = 0; i < cs.size(); ++i) {
     if (!phys_pressed(model, cs[i])) continue;
     out.normal_force += sq.fn[i];
+    out.finger_force[static_cast<size_t>(model.joint_finger[cs[i].link])] += sq.fn[i];
     const Eigen::Vector3d f_H = X_HW.linear() * sq.f[i];
     const Eigen::Matrix3Xd J = phys_contact_jacobian(model, st, X_HW, cs[i]);
     for (int j = 0; j < n; ++j)
@@ -1178,7 +1177,25 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     target = q_closed + phys_touch_advance(model, X_WH, q_closed, contacts_closed,
                                            phys_contact_slop(options) - kWorldHullMargin);
   } else {
-    target = phys_preload_targets(model, X_WH, q_closed, contacts_closed, options);
+    // each finger's preload: its force of the largest balanced squeeze of the closed contacts
+    // (balanced_squeeze), or its squeeze force as given
+    std::array<double, kNumFingers> force{};
+    for (int f = 0; f < kNumFingers; ++f) force[static_cast<size_t>(f)] = phys_finger_force(options, f);
+    if (options.balanced_squeeze) {
+      const Eigen::Vector3d com_W = world.object_pose(obj) * world.object_body_frame(obj).translation();
+      const PhysSqueeze sq = phys_squeeze(model, X_WH, q_closed, contacts_closed, com_W, options);
+      res.squeeze_force = sq.normal_force;
+      res.squeeze_status = sq.status;
+      force = sq.finger_force;
+    }
+    target = phys_preload_targets(model, X_WH, q_closed, contacts_closed, force, options);
+    // a motor presses its finger's preload with room to spare (twice it at the fingertip)
+    for (int j = 0; j < n; ++j) {
+      const int f = static_cast<int>(model.joint_finger[j]);
+      const HandFingertip& tip = model.fingertips[f];
+      const double lever = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
+      torque[j] = std::max(torque[j], 2.0 * force[static_cast<size_t>(f)] * lever);
+    }
   }
   // settle: the targets ramped in over the first 60% of the settling time so that the fingers
   // press gently. with the muscle grip the first 30% bring the fingers onto the object, then
@@ -1234,15 +1251,6 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   res.settled = worst_t <= options.settle_max_translation && worst_r <= options.settle_max_rotation_deg &&
                 res.settle_speed <= options.settle_max_speed &&
                 res.settle_angular_speed_deg <= options.settle_max_angular_speed_deg;
-  // the contacts after settling (with their normal forces): needed now for the quality when no
-  // closed contacts are given, else gathered while the runs go on
-  auto gather_contacts = [&] {
-    res.contacts = world_contacts(world, hand, obj);
-    for (const WorldContact& c : res.contacts) res.grip_force += c.normal_force;
-  };
-  if (contacts_closed.empty()) gather_contacts();
-  res.settle_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-
   // the settled state every run starts from
   PhysRunContext ctx;
   ctx.model = &model;
@@ -1258,6 +1266,22 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   ctx.damping = damping;
   ctx.mass = res.mass;
   ctx.inertia_O = res.mass_properties.inertia_O;
+  // the contacts and their normal forces in the state the runs start from: a world restored
+  // from the settled state as a run's is, after rest_window at rest (bullet's soft contacts
+  // press per manifold point, and a fresh world's manifolds hold fewer points than the
+  // settling world's: on a two-pad pinch the settling world's grip read 6.2 N, the runs' 4.3 N).
+  // needed now for the quality when no closed contacts are given, else gathered while the runs
+  // go on
+  auto gather_contacts = [&] {
+    PhysHoldWorld pw = phys_hold_world(model, X_WH, ctx.q_ref, object, ctx.X_ref, pieces, options);
+    pw.drive(ctx.target, ctx.torque, ctx.stiffness, ctx.damping);
+    for (int i = 0; i < window; ++i) pw.world->step();
+    res.contacts = world_contacts(*pw.world, pw.hand, pw.obj);
+    for (const WorldContact& c : res.contacts) res.grip_force += c.normal_force;
+    pw.release();
+  };
+  if (contacts_closed.empty()) gather_contacts();
+  res.settle_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   // the quality's weakest direction (disturbance along -u: the grasp applies least along u)
   const Eigen::Vector3d com_W = ctx.X_ref * world.object_body_frame(obj).translation();

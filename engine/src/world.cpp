@@ -386,6 +386,25 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     dynamics_->addMultiBody(mb);
   }
 
+  // a collider that collides with nothing, for a link (index >= 0) or a base (-1) without
+  // geometry: bullet groups constraints by the islands of the colliders they act on, and a
+  // constraint between two bodies without colliders reports no island and is never solved
+  // (the motor and the limits of a thumb's CMC flexion, between the zero-length link of its
+  // 2-DOF joint and that joint's first link)
+  auto island_collider = [&](btMultiBody* mb, int index, int link) {
+    auto shape = std::make_unique<btSphereShape>(1e-4);
+    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, index);
+    col->setCollisionShape(shape.get());
+    col->setUserIndex(link);
+    col->setUserIndex2(a->tag);
+    col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    col->setWorldTransform(bt(X_WB));
+    dynamics_->addCollisionObject(col.get(), 0, 0);
+    if (index < 0) mb->setBaseCollider(col.get());
+    else mb->getLink(index).m_collider = col.get();
+    a->shapes.push_back(std::move(shape));
+    a->colliders.push_back(std::move(col));
+  };
   // colliders: a compound per link of capsules and convex hulls, relative to the COM
   for (int link = -1; link < n; ++link) {
     const Eigen::Vector3d com = link < 0 ? Eigen::Vector3d::Zero() : a->com_B[link];
@@ -418,9 +437,12 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
       compound->addChildShape(btTransform::getIdentity(), hull.get());
       a->shapes.push_back(std::move(hull));
     }
-    if (compound->getNumChildShapes() == 0) continue;
-    compound->breaking = world_breaking_threshold(*compound);
     const auto [mb, index] = link < 0 ? std::pair(a->mb_ptrs[0], -1) : a->links[link];
+    if (compound->getNumChildShapes() == 0) {
+      island_collider(mb, index, link);
+      continue;
+    }
+    compound->breaking = world_breaking_threshold(*compound);
     auto col = std::make_unique<btMultiBodyLinkCollider>(mb, index);
     col->setCollisionShape(compound.get());
     col->setFriction(friction);
@@ -434,21 +456,8 @@ void World::build_articulation(const KinematicTree& tree, const std::vector<Link
     a->colliders.push_back(std::move(col));
   }
 
-  // every chain but the first gets a base collider that collides with nothing: bullet groups
-  // constraints by the islands of the colliders they act on, and a constraint on a chain's
-  // root link without geometry (the zero-length link of a 2-DOF joint) whose base had none
-  // would report no island and never be solved
-  for (std::size_t k = 1; k < a->mb_ptrs.size(); ++k) {
-    auto shape = std::make_unique<btSphereShape>(1e-4);
-    auto col = std::make_unique<btMultiBodyLinkCollider>(a->mb_ptrs[k], -1);
-    col->setCollisionShape(shape.get());
-    col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-    col->setWorldTransform(bt(X_WB));
-    dynamics_->addCollisionObject(col.get(), 0, 0);
-    a->mb_ptrs[k]->setBaseCollider(col.get());
-    a->shapes.push_back(std::move(shape));
-    a->colliders.push_back(std::move(col));
-  }
+  // every chain but the first has a base without geometry
+  for (std::size_t k = 1; k < a->mb_ptrs.size(); ++k) island_collider(a->mb_ptrs[k], -1, -2);
 
   // joint limits
   for (int i = 0; i < n; ++i) {

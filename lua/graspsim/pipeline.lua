@@ -207,19 +207,38 @@ function M.match(ctx, object, opts)
   return { ranking = out, samples = #object.sampled:samples(), seconds = clock() - t0 }
 end
 
-M.align_defaults = { epsilon_d = 0.006, distance_threshold = 0.008, max_alignments = 500 }
+M.align_defaults = {
+  epsilon_d = 0.006, distance_threshold = 0.008, max_alignments = 500,
+  -- the preshapes tried in this order (deg of the fingers' closing parameter, > 0 closes;
+  -- graspsim.grasp.align's preshape_deg) until one gives min_alignments: each database shape
+  -- is one posture made for one size, and fits a cylinder of about that diameter only
+  -- (measured on cylinders of 20-90 mm: large_diameter fits 90 mm as it is and 70 mm closed
+  -- by 10 deg, medium_wrap 55 mm as it is and 30-90 mm preshaped). The one with the most
+  -- alignments is kept when none reaches min_alignments
+  preshapes = { 0, 10, -10, 20, -20 },
+  min_alignments = 10,
+}
 
 -- -> {shape, alignments = {...} (object frame), triangles, rejected_distance,
---     rejected_penetration, seconds}
+--     rejected_penetration, preshape_deg, preshapes_tried, seconds}
 function M.align(ctx, object, shape, opts)
   local o = options(opts, M.align_defaults, "pipeline.align")
   if not object.sampled then M.match(ctx, object) end
   local t0 = clock()
-  local r = graspsim.grasp.align(ctx.db, object.sampled, shape, {
-    epsilon_d = o.epsilon_d, distance_threshold = o.distance_threshold, max_alignments = o.max_alignments })
-  r.shape = shape
-  r.seconds = clock() - t0
-  return r
+  local best
+  local tried = 0
+  for _, d in ipairs(o.preshapes) do
+    local r = graspsim.grasp.align(ctx.db, object.sampled, shape, { epsilon_d = o.epsilon_d,
+      distance_threshold = o.distance_threshold, max_alignments = o.max_alignments, preshape_deg = d })
+    tried = tried + 1
+    r.preshape_deg = d
+    if not best or #r.alignments > #best.alignments then best = r end
+    if #r.alignments >= o.min_alignments then break end
+  end
+  best.shape = shape
+  best.preshapes_tried = tried
+  best.seconds = clock() - t0
+  return best
 end
 
 -- the shoulder of the grasping side in the world (the body model's glenohumeral centre in
@@ -993,7 +1012,8 @@ function M.plan(ctx, object, opts)
         plan.times.align = plan.times.align + a.seconds
         local record = { shape = r.name, kind = r.kind, match_rank = r.rank, prior = r.prior, prior_note = r.prior_note,
           alignments = #a.alignments, triangles = a.triangles, rejected_distance = a.rejected_distance,
-          rejected_penetration = a.rejected_penetration, distance_threshold = threshold }
+          rejected_penetration = a.rejected_penetration, distance_threshold = threshold,
+          preshape_deg = a.preshape_deg, preshapes_tried = a.preshapes_tried }
         plan.aligned[#plan.aligned + 1] = record
         if o.near and #a.alignments > 0 then
           a = near_filter(ctx, a, o.near, o.radius)
@@ -1020,7 +1040,7 @@ function M.plan(ctx, object, opts)
   local index = {}
   for _, r in ipairs(plan.aligned) do
     local t = { shape = r.shape, prior = r.prior, prior_note = r.prior_note, match_rank = r.match_rank,
-      alignments = r.kept or 0, distance_threshold = r.distance_threshold,
+      alignments = r.kept or 0, distance_threshold = r.distance_threshold, preshape_deg = r.preshape_deg,
       outcome = (r.kept or 0) > 0 and "aligned" or (o.near and r.alignments > 0 and "no pose in the region" or "does not align") }
     if index[r.shape] then plan.tried[index[r.shape]] = t else
       plan.tried[#plan.tried + 1] = t

@@ -308,7 +308,8 @@ int l_match(lua_State* L) {
 
 // graspsim.grasp.align(db, obj, grasp_name [, {epsilon_d, distance_threshold,
 //   normal_tolerance_deg, refine, reject_penetration, max_penetration, max_triangles,
-//   max_alignments}]) -> {alignments = {{pose, position, palm_normal, finger_direction,
+//   max_alignments, max_per_anchor, use_distance_grid, open_pressing_fingers, max_opening_deg,
+//   preshape_deg}]) -> {alignments = {{pose, position, palm_normal, finger_direction,
 //   rms_error, max_error, penetration}, ...}, triangles, rejected_distance,
 //   rejected_penetration, duplicates, truncated}
 int l_align(lua_State* L) {
@@ -318,7 +319,7 @@ int l_align(lua_State* L) {
     const int g = grasp_index(L, d, 3);
     check_options(L, 4, {"epsilon_d", "distance_threshold", "normal_tolerance_deg", "refine", "reject_penetration",
                          "max_penetration", "max_triangles", "max_alignments", "max_per_anchor",
-                         "use_distance_grid", "open_pressing_fingers", "max_opening_deg"});
+                         "use_distance_grid", "open_pressing_fingers", "max_opening_deg", "preshape_deg"});
     AlignmentOptions ao;
     ao.epsilon_d = opt_number(L, 4, "epsilon_d", ao.epsilon_d);
     ao.distance_threshold = opt_number(L, 4, "distance_threshold", ao.distance_threshold);
@@ -332,6 +333,7 @@ int l_align(lua_State* L) {
     ao.use_distance_grid = opt_boolean(L, 4, "use_distance_grid", ao.use_distance_grid);
     ao.open_pressing_fingers = opt_boolean(L, 4, "open_pressing_fingers", ao.open_pressing_fingers);
     ao.max_opening_deg = opt_number(L, 4, "max_opening_deg", ao.max_opening_deg);
+    ao.preshape_deg = opt_number(L, 4, "preshape_deg", ao.preshape_deg);
     const AlignmentResult r = align_grasp(d.db.grasps[static_cast<size_t>(g)], d.hand, o.samples, *o.distance, ao);
     lua_createtable(L, 0, 5);
     lua_createtable(L, static_cast<int>(r.alignments.size()), 0);

@@ -3,6 +3,7 @@
 
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_chains.h>
+#include <graspsim/planner/format.h>
 #include <graspsim/planner/kinematics.h>
 
 #include <Eigen/SVD>
@@ -464,15 +465,7 @@ bool open_fingers(const Queries& object, const HandModel& hand, const std::array
     const FingerChain& ch = chains[static_cast<size_t>(f)];
     bool out = false;
     for (int step = 0; step < max_steps && !out; ++step) {
-      bool moved = false;
-      for (size_t k = 0; k < ch.joints.size(); ++k) {
-        const int j = ch.joints[k];
-        const double lo = hand.tree.joints[static_cast<size_t>(j)].lower;
-        const double v = std::max(lo, (*q)[j] - ch.ratio[k] * kOpenStep);
-        moved = moved || v < (*q)[j];
-        (*q)[j] = v;
-      }
-      if (!moved) return false;  // at the limits and still pressing
+      if (!flex_finger(hand, ch, -kOpenStep, q)) return false;  // at the limits and still pressing
       forward_kinematics(hand.tree, *q, state);
       move_finger(*state, f, body);
       out = !finger_presses(object, *body, X_OH, f, max_penetration);
@@ -507,6 +500,9 @@ void validate(const AlignmentOptions& o) {
   if (o.max_per_anchor < 0) throw InputError("alignment option max_per_anchor must be >= 0, got " + std::to_string(o.max_per_anchor));
   if (!std::isfinite(o.max_opening_deg) || o.max_opening_deg < 0.0) {
     throw InputError("alignment option max_opening_deg must be finite and >= 0, got " + std::to_string(o.max_opening_deg));
+  }
+  if (!std::isfinite(o.preshape_deg) || std::abs(o.preshape_deg) > 90.0) {
+    throw InputError("alignment option preshape_deg must be within [-90, 90], got " + format_number(o.preshape_deg));
   }
 }
 
@@ -583,6 +579,18 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
                             const AlignmentOptions& options) {
   const Queries object{mesh, options.use_distance_grid};
   validate(options);
+  if (options.preshape_deg != 0.0) {
+    // the preshaped hand shape, aligned as a shape of its own (its alignments carry its q)
+    GraspShape pre = grasp;
+    const auto chains = finger_flexion_chains(hand);
+    for (Finger f : grasp.fingers) {
+      flex_finger(hand, chains[static_cast<size_t>(f)], options.preshape_deg * std::numbers::pi / 180.0, &pre.q);
+    }
+    compute_grasp_shape(hand, FeatureOptions{}, &pre);
+    AlignmentOptions o = options;
+    o.preshape_deg = 0.0;
+    return align_grasp(pre, hand, object_samples, mesh, o);
+  }
   if (object_samples.size() < 3) {
     throw InputError("alignment needs at least 3 object samples, got " + std::to_string(object_samples.size()));
   }

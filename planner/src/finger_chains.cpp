@@ -1,6 +1,7 @@
 // The flexion chains of the fingers (finger_chains.h).
 #include <graspsim/planner/finger_chains.h>
 
+#include <algorithm>
 #include <string>
 
 namespace gs {
@@ -23,6 +24,18 @@ std::array<FingerChain, kNumFingers> finger_flexion_chains(const HandModel& m, c
     }
   }
   return chains;
+}
+
+bool flex_finger(const HandModel& m, const FingerChain& chain, double delta, Eigen::VectorXd* q) {
+  bool moved = false;
+  for (size_t k = 0; k < chain.joints.size(); ++k) {
+    const int j = chain.joints[k];
+    const KinematicJoint& kj = m.tree.joints[static_cast<size_t>(j)];
+    const double v = std::clamp((*q)[j] + chain.ratio[k] * delta, kj.lower, kj.upper);
+    moved = moved || v != (*q)[j];
+    (*q)[j] = v;
+  }
+  return moved;
 }
 
 }  // namespace gs

@@ -94,16 +94,12 @@ TEST(GraspPhysics, PinchClosesOnTheBoxWithoutPassingThrough) {
 }
 
 // REFERENCE.md s6: a two-pad pinch of a light box. thumb and index squeeze the 13 g box (soft
-// skin, position preload). Mechanics: a body between two rounded pads can roll on them
-// without sliding, so only the pads' rolling resistance (a soft pad's contact patch moves its
-// centre of pressure) keeps it from tumbling. With 10 mm of rolling resistance the pinch
-// settles in place, keeps a grip and holds gravity in at least five of the six directions
-// (gravity +y, along the box's free side, slides it out); with the default 2 mm the box rolls
-// out while the fingers squeeze (docs/physics.md "Soft-finger torques").
-TEST(GraspPhysics, PinchOfALightBoxNeedsRollingResistance) {
+// skin, position preload, the default 2 mm of rolling resistance): the pinch settles in place,
+// keeps a grip and holds gravity in at least five of the six directions; without the squeeze
+// the same closed hand is a loose cage and holds less
+TEST(GraspPhysics, PinchOfALightBoxHoldsWithTheSqueeze) {
   PinchSetup s;
-  HoldOptions pads = quick_hold();
-  pads.rolling_friction = 0.010;
+  const HoldOptions pads = quick_hold();
   const GraspCheck a = check_grasp(s.model, Eigen::Isometry3d::Identity(), s.q_open, s.box, s.X_WO, s.close, pads);
   const HoldResult& h = a.hold;
   EXPECT_TRUE(h.settled) << "settle " << h.settle_translation * 1000 << " mm " << h.settle_rotation_deg << " deg, speed "
@@ -115,15 +111,10 @@ TEST(GraspPhysics, PinchOfALightBoxNeedsRollingResistance) {
     if (d.kind == DisturbanceKind::kGravity && d.held) ++held;
   EXPECT_GE(held, 5);
   EXPECT_EQ(held, h.gravity_held);
-  // without the squeeze the same closed hand is a loose cage: it holds less
   HoldOptions loose = pads;
   loose.squeeze_force = 0.0;
   const HoldResult l = hold_test(s.model, Eigen::Isometry3d::Identity(), a.closed.q, s.box, s.X_WO, a.closed.contacts, loose);
   EXPECT_LT(l.gravity_held, held);
-  // with the default rolling resistance the box tumbles out between the pads
-  const HoldResult r = hold_test(s.model, Eigen::Isometry3d::Identity(), a.closed.q, s.box, s.X_WO, a.closed.contacts, quick_hold());
-  EXPECT_FALSE(r.settled);
-  EXPECT_GT(r.settle_angular_speed_deg, 30.0);
 }
 
 TEST(GraspPhysics, CheckIsDeterministic) {
@@ -690,15 +681,15 @@ const DisturbanceResult& run_named(const HoldResult& h, const std::string& name)
 }
 
 // mechanics of a power wrap (issue 19 item 3): the planner's small-diameter wrap of a cylinder
-// of radius r = 20 mm (axis z) with total settled normal force F_N resists an axial pull of
-// about mu F_N and a torque about its axis of about mu F_N r (all contacts on the mantle, all
-// slipping together). Measured (2026-12-22, mu 0.4 and 0.64, both directions): axial 0.75-1.16
-// mu F_N (the stiff fingers wedge: a pull raises the normal forces above the settled F_N),
-// torque 0.48-0.70 mu F_N r (not every contact sits on the mantle at r, and a ramp ends at 5 mm
-// / 5 deg of motion, after the first contacts slipped): asserted as 0.6-1.25 and 0.4-1.05. The
-// breakaway the settled contacts can balance (predicted: the LP of contact_forces.h within the
-// settled normal forces) was 0.77-1.19 of the measured pulls and 1.22-1.72 of the measured
-// torques (predicted above measured): asserted as 0.7-1.3 and 1.0-2.0
+// of radius r = 20 mm (axis z) with total normal force F_N (the grip the runs start with)
+// resists an axial pull of about mu F_N and a torque about its axis of about mu F_N r (all
+// contacts on the mantle, all slipping together). Measured (2026-12-22, mu 0.4 and 0.64, both
+// directions, F_N 48-49 N): axial 0.93-0.94 mu F_N, torque 0.63-0.74 mu F_N r (not every
+// contact sits on the mantle at r, and a ramp ends at 5 mm / 5 deg of motion, after the first
+// contacts slipped): asserted as 0.8-1.1 and 0.5-0.9. The breakaway the settled contacts can
+// balance (predicted: the LP of contact_forces.h within the settled normal forces) was
+// 0.91-0.93 of the measured pulls and 1.07-1.33 of the measured torques: asserted as 0.8-1.1
+// and 0.9-1.5
 TEST(GraspPhysicsMechanics, PowerWrapResistsAboutMuFnAxiallyAndMuFnRAboutItsAxis) {
   const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
   ASSERT_TRUE(g.aligned);
@@ -718,18 +709,18 @@ TEST(GraspPhysicsMechanics, PowerWrapResistsAboutMuFnAxiallyAndMuFnRAboutItsAxis
     for (const char* name : {"force +z", "force -z"}) {
       const DisturbanceResult& d = run_named(h, name);
       EXPECT_FALSE(d.held) << name << " at mu " << mu;
-      EXPECT_GT(d.held_value, 0.6 * mu * F_N) << name << " at mu " << mu;
-      EXPECT_LT(d.held_value, 1.25 * mu * F_N) << name << " at mu " << mu;
-      EXPECT_GT(d.predicted, 0.7 * d.held_value) << name << " at mu " << mu;
-      EXPECT_LT(d.predicted, 1.3 * d.held_value) << name << " at mu " << mu;
+      EXPECT_GT(d.held_value, 0.8 * mu * F_N) << name << " at mu " << mu;
+      EXPECT_LT(d.held_value, 1.1 * mu * F_N) << name << " at mu " << mu;
+      EXPECT_GT(d.predicted, 0.8 * d.held_value) << name << " at mu " << mu;
+      EXPECT_LT(d.predicted, 1.1 * d.held_value) << name << " at mu " << mu;
       last_axial = std::max(last_axial, d.held_value);
     }
     for (const char* name : {"torque +z", "torque -z"}) {
       const DisturbanceResult& d = run_named(h, name);
-      EXPECT_GT(d.held_value, 0.4 * mu * F_N * r) << name << " at mu " << mu;
-      EXPECT_LT(d.held_value, 1.05 * mu * F_N * r) << name << " at mu " << mu;
-      EXPECT_GT(d.predicted, 1.0 * d.held_value) << name << " at mu " << mu;
-      EXPECT_LT(d.predicted, 2.0 * d.held_value) << name << " at mu " << mu;
+      EXPECT_GT(d.held_value, 0.5 * mu * F_N * r) << name << " at mu " << mu;
+      EXPECT_LT(d.held_value, 0.9 * mu * F_N * r) << name << " at mu " << mu;
+      EXPECT_GT(d.predicted, 0.9 * d.held_value) << name << " at mu " << mu;
+      EXPECT_LT(d.predicted, 1.5 * d.held_value) << name << " at mu " << mu;
       last_torque = std::max(last_torque, d.held_value);
     }
     if (mu > 0.5) {
@@ -767,10 +758,11 @@ TEST(GraspPhysicsMechanics, AWrapThatHoldsItsMassDropsWellAboveItsBreakaway) {
 namespace gs {
 namespace {
 
-// the breakaway values are the physics', not the integrator's: halving the time step or
-// doubling the solver iterations moves every slipping ramp of the wrap by less than 10%
-// (measured 2026-12-22: at most 6% for the step, 4% for the iterations), and what held to the
-// cap still holds
+// the breakaway values are the physics', not the integrator's: halving the time steps (the
+// settling's and the ramps') or doubling the solver iterations moves every slipping ramp of
+// the wrap by less than 10% (measured 2026-12-22: at most 5% for the steps, 2% for the
+// iterations; 10 of the 12 ramps slip below the 80 N / 2 N m caps), and what held to the cap
+// still holds
 TEST(GraspPhysicsMechanics, BreakawayMovesLessThanTenPercentWithTheStepOrTheIterations) {
   const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
   ASSERT_TRUE(g.aligned);
@@ -778,12 +770,15 @@ TEST(GraspPhysicsMechanics, BreakawayMovesLessThanTenPercentWithTheStepOrTheIter
     HoldOptions o;
     o.gravity_tests = false;
     o.weakest_direction = false;
-    o.max_force = 40.0;
-    o.max_torque = 1.0;
+    o.max_force = 80.0;
+    o.max_torque = 2.0;
     // the axis ramps: a diagonal's breakaway lies at this test's 40 N cap, held in one variant
     // and slipping at 39.9 N in the other
     o.diagonal_ramps = false;
-    if (variant == 1) o.world.time_step = 1.0 / 480.0;
+    if (variant == 1) {
+      o.world.time_step /= 2.0;
+      o.ramp_time_step /= 2.0;
+    }
     if (variant == 2) o.world.solver_iterations = 200;
     return hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
   };
@@ -862,6 +857,44 @@ TEST(GraspPhysics, DefaultCapsAreFiftyTimesTheWeightAndTheL1BoundIsEpsilonTimesT
   o.weakest_direction = false;
   const HoldResult n = hold_test(g.model, g.X_WH, g.closed.q, g.mesh, Eigen::Isometry3d::Identity(), g.closed.contacts, o);
   for (const DisturbanceResult& r : n.results) EXPECT_TRUE(std::isnan(r.predicted_l1)) << r.name;
+}
+
+}  // namespace
+}  // namespace gs
+namespace gs {
+namespace {
+
+// mechanics of a two-fingertip pinch (issue 19 item 3): a box squeezed between the thumb and
+// index pads, each pressing with normal force F, slips under a pull in the pinch plane at
+// about 2 mu F (both pads' friction, slipping together). F: half the grip the runs start
+// with. Measured (2026-12-22): 0.83-1.14 of 2 mu F over the four in-plane pulls (the pull
+// across the fingers tilts the box a little on the rounded pads), the predicted breakaway
+// 0.86-1.04 of the measured; asserted as 0.75-1.25 and 0.8-1.2
+TEST(GraspPhysicsMechanics, PinchSlipsUnderAPullInItsPlaneAtAboutTwoMuF) {
+  PinchSetup s;
+  // the world turned so that the pinch axis (thumb pad to index pad) is x: the force ramps along
+  // y and z pull in the pinch plane
+  Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+  R.linear() = Eigen::Quaterniond::FromTwoVectors(s.X_WO.linear().col(0), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  HoldOptions o;
+  o.gravity_tests = false;
+  o.torque_ramps = false;
+  o.weakest_direction = false;
+  o.diagonal_ramps = false;
+  o.max_force = 20.0;
+  const GraspCheck c = check_grasp(s.model, R, s.q_open, s.box, R * s.X_WO, s.close, o);
+  const HoldResult& h = c.hold;
+  ASSERT_TRUE(h.settled) << h.settle_translation * 1000 << " mm " << h.settle_rotation_deg << " deg";
+  ASSERT_GT(h.grip_force, 1.0);
+  const double two_mu_F = h.friction * h.grip_force;  // 2 mu F with F = grip / 2
+  for (const char* name : {"force +y", "force -y", "force +z", "force -z"}) {
+    const DisturbanceResult& d = run_named(h, name);
+    EXPECT_FALSE(d.held) << name;
+    EXPECT_GT(d.held_value, 0.75 * two_mu_F) << name << " grip " << h.grip_force << " N";
+    EXPECT_LT(d.held_value, 1.25 * two_mu_F) << name << " grip " << h.grip_force << " N";
+    EXPECT_GT(d.predicted, 0.8 * d.held_value) << name;
+    EXPECT_LT(d.predicted, 1.2 * d.held_value) << name;
+  }
 }
 
 }  // namespace

@@ -140,6 +140,12 @@ struct HoldOptions {
   double squeeze_force = 2.0;        // N per touching finger (0: no squeeze, a rigid cage)
   double thumb_squeeze_force = -1.0;  // N for the thumb, which opposes the fingers (< 0: squeeze_force)
   double preload_deg = 5.0;          // deg, largest squeeze advance of a joint (position preload)
+  // the position preload's per-finger forces: true, each finger's share of the largest squeeze
+  // the closed contacts can balance (planner/contact_forces.h: no net force or torque on the
+  // object, in the friction cones, each finger within its squeeze force, the palm pushing
+  // back), so that the preload does not push the object out; false, each finger its squeeze
+  // force
+  bool balanced_squeeze = true;
   // the muscle grip (finger_stiffness > 0; docs/physics.md "The grip"): every
   // joint is an implicit spring of stiffness k_tip x lever^2 (N m/rad; lever: the joint to its
   // fingertip, so that a fingertip pushed along its flexion feels about k_tip N/m), with
@@ -187,6 +193,11 @@ struct HoldOptions {
   // time to the cap: the load is resolved on the scale of the breakaway (docs/physics.md)
   double ramp_time = 0.5;         // s per segment, force ramps and the weakest-direction ramp
   double torque_ramp_time = 0.5;  // s per segment, torque ramps (0: ramp_time)
+  // s: the time step of the force, torque and weakest-direction ramps (the settling and the
+  // gravity runs step at world.time_step): at 1/240 s the tilting torques of a wrap were up to
+  // 15% from their converged values, at 1/480 s within 4% of those at 1/960 s (test
+  // GraspPhysicsMechanics.BreakawayMovesLessThanTenPercentWithTheStepOrTheIterations)
+  double ramp_time_step = 1.0 / 480.0;
   double max_force = 0.0;         // N, cap of the force ramps and scale cap of the weakest ramp (0: 50 m g)
   double max_torque = 0.0;        // N m, cap of the torque ramps (0: 50 m g L)
   // failure: the object moves more than this relative to the hand

@@ -74,6 +74,11 @@ struct AlignmentOptions {
   // a finger's closing parameter (deg, the user's unit; >= 0)
   bool open_pressing_fingers = true;
   double max_opening_deg = 30.0;
+  // the hand shape's fingers (those its contact samples name) flexed (> 0) or extended (< 0)
+  // by this much of their closing parameter (deg, in the closing ratios of finger_chains.h,
+  // clamped to the joint limits) before the search: the shape made for one size, preshaped for
+  // a smaller or larger object (the pipeline tries a few, pipeline.align). |preshape_deg| <= 90
+  double preshape_deg = 0.0;
   bool use_distance_grid = true;      // decide the distance tests through the object's
                                       // distance grid (MeshDistance::distance_bounds etc.,
                                       // exact queries only where the bounds do not decide);

@@ -37,4 +37,8 @@ struct FingerChain {
 std::array<FingerChain, kNumFingers> finger_flexion_chains(const HandModel& model,
                                                            const ClosingCoupling& coupling = {});
 
+// moves the chain's joints in q by delta (rad of the closing parameter; > 0 closes, < 0 opens)
+// times their ratios, each clamped to its joint limits. -> whether any joint moved
+bool flex_finger(const HandModel& model, const FingerChain& chain, double delta, Eigen::VectorXd* q);
+
 }  // namespace gs
