@@ -383,10 +383,39 @@ M.refine_defaults = {
   -- deep flexor, Nimbarte 2008): without it the fingertip targets are met with swan-neck
   -- postures (PIP straight, DIP flexed)
   coupling = true,
+  -- precision shapes: the thumb's target opposes the fingers' (M.opposition_target) instead of
+  -- the surface point nearest its tip (which put every contact of a tripod on a pen, a marker
+  -- or a walnut on one side: not force closure); falls back to the nearest point when the
+  -- thumb cannot reach it
+  opposition = true,
 }
 
+-- the thumb's target opposite the fingers (object frame), or nil: from the middle of the other
+-- fingertips' nearest surface points (those within `reach`), along the mean of their inward
+-- normals, the point where that line leaves the object (0.5 mm steps, at most 150 mm), moved
+-- to the surface
+function M.opposition_target(ctx, object, cand, o)
+  local tips = ctx.hand:fk(cand.q, cand.X_OH).fingertips
+  local c, d, n = { 0, 0, 0 }, { 0, 0, 0 }, 0
+  for _, f in ipairs { "index", "middle", "ring", "little" } do
+    local q = object.sampled:distance(tips[f])
+    if math.abs(q.distance) <= o.reach then
+      c, d, n = la.add(c, q.closest), la.sub(d, q.normal), n + 1
+    end
+  end
+  if n == 0 or la.norm(d) < 1e-9 then return nil end
+  c, d = la.scale(c, 1 / n), la.scale(d, 1 / la.norm(d))
+  local last
+  for k = 1, 300 do
+    local p = la.add(c, d, 0.0005 * k)
+    if object.sampled:distance(p).inside then last = p elseif last then break end
+  end
+  return last and object.sampled:distance(last).closest or nil
+end
+
 -- targets: {thumb = p_O, ...} in the object frame, or nil: the system picks, for each fingertip
--- within `reach` of the surface, the nearest surface point (Table 3.1, automatic level).
+-- within `reach` of the surface, the nearest surface point (Table 3.1, automatic level), the
+-- thumb's opposite the fingers for precision shapes (opposition).
 -- -> cand.refine = {status, targets, tips, max_residual, adopted, seconds}; cand.q changes when
 -- the refined posture is adopted
 function M.refine(ctx, object, cand, targets, opts)
@@ -397,9 +426,12 @@ function M.refine(ctx, object, cand, targets, opts)
   -- run (a Lua table's key order is not fixed from run to run)
   local picked = {}
   local tips = ctx.hand:fk(cand.q, cand.X_OH).fingertips
+  local opposed = not targets and o.opposition and cand.kind == "precision" and M.opposition_target(ctx, object, cand, o)
   for _, finger in ipairs(M.fingers) do
     if targets then
       if targets[finger] then picked[#picked + 1] = { finger = finger, p = targets[finger] } end
+    elseif finger == "thumb" and opposed then
+      picked[#picked + 1] = { finger = finger, p = opposed }
     else
       local d = object.sampled:distance(tips[finger])
       if math.abs(d.distance) <= o.reach then picked[#picked + 1] = { finger = finger, p = d.closest } end
@@ -420,6 +452,11 @@ function M.refine(ctx, object, cand, targets, opts)
   local r = graspsim.posture.fingers({ hand = ctx.hand, pose = cand.X_OH, start = cand.q }, picked,
     { object = o.collision and object.mesh or nil, max_iterations = o.max_iterations, coupling = o.coupling })
   local adopted = (r.status == "solved" or r.status == "infeasible") and r.max_residual <= o.accept
+  if not adopted and opposed then
+    -- the thumb cannot reach the opposite side: the nearest surface points for every finger
+    return M.refine(ctx, object, cand, nil, { reach = o.reach, collision = o.collision, accept = o.accept,
+      max_iterations = o.max_iterations, coupling = o.coupling, opposition = false })
+  end
   if adopted then cand.q = r.q end
   cand.refine = { status = r.status, targets = picked, tips = r.tips, max_residual = r.max_residual,
                   adopted = adopted, seconds = clock() - t0 }
@@ -912,9 +949,10 @@ local function candidate_status(c)
 end
 M.candidate_status = candidate_status
 
--- candidates first: valid ones (held in physics first), then comfortable before awkward (the
--- thesis's upper-body filter, Fig. 4.7 right), then by the human prior of their hand shape,
--- the hold result, epsilon and discomfort
+-- candidates first: valid ones (held in physics first), then by the human prior of their hand
+-- shape (issue 18: valid before invalid, then the shape whose intended object size and kind
+-- fit the object, then comfort and epsilon), comfortable before awkward (the thesis's
+-- upper-body filter, Fig. 4.7 right), the hold result, epsilon and discomfort
 local function rank_candidates(list)
   local function key(c)
     local valid = (#c.reasons == 0 and c.validity and c.validity.valid) and 1 or 0
@@ -924,7 +962,7 @@ local function rank_candidates(list)
     local gravity = c.hold and c.hold.gravity_held or 0
     local eps = c.quality and c.quality.epsilon or 0
     local discomfort = c.body and c.body.comfort and c.body.comfort.discomfort or math.huge
-    return { valid, verified, usable, comfortable, c.prior or 0, gravity, eps, -discomfort }
+    return { valid, verified, usable, c.prior or 0, comfortable, gravity, eps, -discomfort }
   end
   table.sort(list, function(a, b)
     local ka, kb = key(a), key(b)

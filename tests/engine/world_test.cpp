@@ -109,6 +109,37 @@ TEST(World, BulletLinkFramesMatchTheModelsForwardKinematics) {
   EXPECT_EQ(world.hand_collider_link(single, mbs[0]->getBaseCollider()), -2);
 }
 
+// every joint's motor drives its joint, including joints whose link and parent link carry no
+// geometry (the thumb's CMC flexion, between the zero-length link of its 2-DOF joint and the
+// metacarpal's first link): bullet solves a constraint only in the island of a collider it
+// acts on, and that joint's motor was never solved
+TEST(World, EveryJointFollowsItsMotor) {
+  const HandModel model = load_hand_model();
+  const double deg = std::numbers::pi / 180.0;
+  WorldOptions wo;
+  wo.gravity_W = Eigen::Vector3d::Zero();
+  for (bool chains : {true, false}) {
+    World world(wo);
+    HandBodyOptions ho;
+    ho.chains = chains;
+    const int hand = world.add_hand(model, Eigen::Isometry3d::Identity(), ho);
+    const Eigen::VectorXd q0 = model.clamp(model.posture("pinch"));
+    world.set_hand_posture(hand, q0);
+    for (int j = 0; j < model.num_joints(); ++j) {
+      const KinematicJoint& kj = model.tree.joints[static_cast<size_t>(j)];
+      // 3 degrees towards the middle of the range
+      const double step = (q0[j] < 0.5 * (kj.lower + kj.upper) ? 3.0 : -3.0) * deg;
+      Eigen::VectorXd target = q0;
+      target[j] += step;
+      world.set_hand_posture(hand, q0);
+      world.set_hand_motors(hand, target, Eigen::VectorXd::Constant(model.num_joints(), 2.0));
+      world.step(48);
+      const Eigen::VectorXd q = world.hand_posture(hand);
+      EXPECT_NEAR(q[j], target[j], 0.3 * deg) << model.labels[static_cast<size_t>(j)] << " chains " << chains;
+    }
+  }
+}
+
 TEST(World, HandOnRealMeshBuildsAndStepsWithoutNan) {
   const MeshLoadResult mug = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_025_mug.obj");
   const HandModel model = load_hand_model();
