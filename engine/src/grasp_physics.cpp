@@ -1260,6 +1260,8 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   ctx.X_WH = X_WH;
   ctx.q_ref = model.clamp(world.hand_posture(hand));
   ctx.X_ref = world.object_pose(obj);
+  res.q_settled = ctx.q_ref;
+  res.X_WO_settled = ctx.X_ref;
   ctx.target = target;
   ctx.torque = torque;
   ctx.stiffness = stiffness;

@@ -10,8 +10,10 @@
 -- opposition; or any posture of the hand model, e.g. "pinch"); the wrist pose is then --pose
 -- (metres, degrees: X_WH = T(x,y,z) Rz(yaw) Ry(pitch) Rx(roll)) or placed with the palm facing
 -- along --approach (default 0,0,-1: from above).
--- Prints a table of the hold test and writes DIR/hold.json and DIR/hold.png (the closed grasp,
--- contacts in red with their normals).
+-- Prints a table of the hold test and writes DIR/hold.json (the hold record of report.json:
+-- the breakaway per run, measured and predicted, the grip and the friction), DIR/hold.png (the
+-- settled grasp, each contact's normal force as an arrow, the scale written on the image) and
+-- DIR/breakaway.png (the breakaway per ramp, measured and predicted, forces and torques apart).
 local args = require "graspsim.args"
 local usage = "graspsim hold MESH [--grasp NAME] [--pose x,y,z,roll,pitch,yaw | --approach dx,dy,dz [--roll DEG]] " ..
   "[--units m|cm|mm|in] [--scale S] [--fingers LIST] [--density KG_M3 | --mass KG] [--friction MU] [--out DIR] [--size PX]"
@@ -80,7 +82,7 @@ end
 local out = opt.out or "out/hold"
 assert(graspsim.mkdir_p(out))
 local t0 = graspsim.clock()
-local r, c, h
+local r, c, h, held
 if planned then
   -- the planner's best candidate, held with the plan's full hold test
   local pipeline = require "graspsim.pipeline"
@@ -96,7 +98,7 @@ if planned then
   end
   print(("grasp: the planner's best, %s (%s)"):format(tostring(cand.shape), cand.status))
   pose = cand.X_OH
-  local held = pipeline.hold(ctx, object, cand, { tests = "full" })
+  held = pipeline.hold(ctx, object, cand, { tests = "full" })
   if held.status ~= "ok" then
     io.stderr:write(("graspsim hold: %s: %s\n"):format(rest[1], tostring(held.reason)))
     os.exit(1)
@@ -142,9 +144,65 @@ print(("hold test %.0f ms, whole check %.0f ms"):format(h.wall_ms, wall * 1000))
 for _, w in ipairs(c.warnings) do print("warning: " .. w) end
 for _, w in ipairs(h.warnings) do print("warning: " .. w) end
 
+local pipeline = require "graspsim.pipeline"
 local json_path = graspsim.path_join(out, "hold.json")
-assert(graspsim.write_file_atomic(json_path, graspsim.json_encode({ mesh = rest[1], pose = pose, result = r })))
-local png = graspsim.path_join(out, "hold.png")
+-- hold: the record report.json has per candidate (breakaway per run, grip_force_N, friction)
+local record = pipeline.hold_record(held or h)
+assert(graspsim.write_file_atomic(json_path, graspsim.json_encode({ mesh = rest[1], pose = pose, hold = record,
+  result = r })))
 local px = opt.size or 700
-assert(graspsim.physics.render(png, hand, mesh, c.q, { pose = pose, width = px, height = px }))
-print(("wrote %s and %s"):format(json_path, png))
+-- hold.png: the settled state the runs start from, each contact's normal force as an arrow
+-- (a round scale: the largest about 40 mm)
+local png = graspsim.path_join(out, "hold.png")
+local f_max = 0
+for _, k in ipairs(h.contacts) do f_max = math.max(f_max, k.normal_force) end
+local mm_per_N
+if f_max > 0 then
+  local raw = 40 / f_max
+  local decade = 10 ^ math.floor(math.log(raw, 10))
+  mm_per_N = decade
+  for _, m in ipairs { 2, 5, 10 } do if m * decade <= raw then mm_per_N = m * decade end end
+end
+local settled = h.settled_posture ~= graspsim.json_null
+-- two views across the palm, from the thumb's side and from the little finger's (along the
+-- hand's y axis both ways), so that the contacts on either side of the object show
+local y_H = { pose[1][2], pose[2][2], pose[3][2] }
+local x_H = { pose[1][1], pose[2][1], pose[3][1] }
+local views = {}
+for i, sgn in ipairs { -1, 1 } do
+  views[i] = graspsim.path_join(out, ("hold_view%d.png"):format(i))
+  assert(graspsim.physics.render(views[i], hand, mesh, settled and h.settled_posture or c.q, {
+    pose = pose, object_pose = settled and h.settled_object_pose or nil, width = px, height = px,
+    view = { sgn * y_H[1], sgn * y_H[2], sgn * y_H[3] }, up = x_H, hand_alpha = 0.45,
+    contacts = h.contacts, force_scale = mm_per_N and mm_per_N / 1000 or 0,
+    caption = mm_per_N and ("contact forces: 1 N = %s mm (grip %.1f N)"):format(mm_per_N, h.grip_force) or "no contact force" }))
+end
+assert(graspsim.image.contact_sheet(png, views, { "from the thumb's side", "from the little finger's side" }, 2))
+for _, v in ipairs(views) do os.remove(v) end
+-- breakaway.png: the measured and predicted breakaway per ramp, forces and torques apart
+local sheets = {}
+for _, kind in ipairs { { "force", "N", "breakaway forces (N)" }, { "torque", "N m", "breakaway torques (N m)" } } do
+  local names, measured, predicted, capped = {}, {}, {}, {}
+  for _, d in ipairs(h.results) do
+    if d.kind == kind[1] or (kind[1] == "force" and d.kind == "wrench") then
+      names[#names + 1] = d.name
+      measured[#measured + 1] = d.held_value
+      capped[#capped + 1] = d.capped and true or false
+      predicted[#predicted + 1] = type(d.predicted) == "number" and d.predicted or false
+    end
+  end
+  if #names > 0 then
+    local path = graspsim.path_join(out, "breakaway_" .. kind[1] .. ".png")
+    assert(graspsim.image.bars(path, names, {
+      { label = "measured (open end: held to the cap)", colour = { 40, 90, 200 }, values = measured, at_least = capped },
+      { label = "predicted from the settled contacts", colour = { 230, 140, 30 }, values = predicted } },
+      { title = kind[3] .. ", " .. rest[1]:match("[^/]+$"), x_label = kind[2], width = 900 }))
+    sheets[#sheets + 1] = path
+  end
+end
+local bars = graspsim.path_join(out, "breakaway.png")
+if #sheets > 0 then
+  assert(graspsim.image.contact_sheet(bars, sheets, nil, 1))
+  for _, p in ipairs(sheets) do os.remove(p) end
+end
+print(("wrote %s, %s%s"):format(json_path, png, #sheets > 0 and (" and " .. bars) or ""))

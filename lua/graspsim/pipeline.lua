@@ -1295,6 +1295,52 @@ end
 
 local function ms(s) return s and round(s * 1000, 2) or graspsim.json_null end
 
+-- the hold record of report.json and hold.json (issue 19 item 4) from a hold summary (M.hold)
+-- or a graspsim.physics.hold result: status, gravity, grip and friction, and per run the
+-- breakaway measured and predicted
+function M.hold_record(h)
+  local null = graspsim.json_null
+  return { status = h.status or null, reason = h.reason or null, gravity_held = h.gravity_held or null,
+           holds_gravity_all = h.holds_gravity_all == nil and null or h.holds_gravity_all,
+           gravity = h.gravity or null, settled = h.settled == nil and null or h.settled,
+           min_force_held_N = h.min_force_held or null, min_torque_held_Nm = h.min_torque_held or null,
+           mass_kg = h.mass or null, friction = h.friction or null, torsional_friction_m = h.torsional_friction or null,
+           grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
+           grip_force_N = h.grip_force and round(h.grip_force, 3) or null,
+           -- per run: the breakaway measured (the load held; null for gravity) and predicted
+           -- (the load the settled contacts can balance, docs/physics.md), N or N m
+           breakaway = (function()
+             local t = {}
+             for _, d in ipairs(h.results or {}) do
+               t[#t + 1] = { kind = d.kind, name = d.name, direction = vec_round(d.direction, 6),
+                             held = d.held, measured = d.kind ~= "gravity" and round(d.held_value, 4) or null,
+                             predicted = type(d.predicted) == "number" and round(d.predicted, 4) or null,
+                             predicted_l1 = type(d.predicted_l1) == "number" and round(d.predicted_l1, 4) or null,
+                             capped = d.capped or false }
+             end
+             return t
+           end)(),
+           -- the smallest predicted breakaway along the six gravity directions over the weight
+           -- m g: how many times its weight the grasp could hold by the settled forces
+           safety_factor_predicted = (function()
+             local low
+             for _, d in ipairs(h.results or {}) do  -- a gravity run's max_value is m g
+               if d.kind == "gravity" and type(d.predicted) == "number" and d.max_value > 0 then
+                 low = math.min(low or math.huge, d.predicted / d.max_value)
+               end
+             end
+             return low and round(low, 3) or null
+           end)(),
+           -- the contacts after settling, with their normal forces (their sum is grip_force_N)
+           contacts = (function()
+             local t = {}
+             for _, c in ipairs(h.contacts or {}) do
+               t[#t + 1] = { link = c.link_name, normal_force_N = round(c.normal_force, 4), p = vec_round(c.p, 6) }
+             end
+             return t
+           end)() }
+end
+
 -- the JSON record of one candidate
 function M.candidate_record(ctx, cand)
   local null = graspsim.json_null
@@ -1347,45 +1393,7 @@ function M.candidate_record(ctx, cand)
     quality = { status = q.status or null, epsilon = q.epsilon and round(q.epsilon, 8) or null,
                 force_closure = q.force_closure == nil and null or q.force_closure, mu = q.mu or null,
                 torsional_m = q.torsional or null },
-    hold = { status = h.status or null, reason = h.reason or null, gravity_held = h.gravity_held or null,
-             holds_gravity_all = h.holds_gravity_all == nil and null or h.holds_gravity_all,
-             gravity = h.gravity or null, settled = h.settled == nil and null or h.settled,
-             min_force_held_N = h.min_force_held or null, min_torque_held_Nm = h.min_torque_held or null,
-             mass_kg = h.mass or null, friction = h.friction or null, torsional_friction_m = h.torsional_friction or null,
-             grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
-             grip_force_N = h.grip_force and round(h.grip_force, 3) or null,
-             -- per run: the breakaway measured (the load held; null for gravity) and predicted
-             -- (the load the settled contacts can balance, docs/physics.md), N or N m
-             breakaway = (function()
-               local t = {}
-               for _, d in ipairs(h.results or {}) do
-                 t[#t + 1] = { kind = d.kind, name = d.name, direction = vec_round(d.direction, 6),
-                               held = d.held, measured = d.kind ~= "gravity" and round(d.held_value, 4) or null,
-                               predicted = type(d.predicted) == "number" and round(d.predicted, 4) or null,
-                               predicted_l1 = type(d.predicted_l1) == "number" and round(d.predicted_l1, 4) or null,
-                               capped = d.capped or false }
-               end
-               return t
-             end)(),
-             -- the smallest predicted breakaway along the six gravity directions over the weight
-             -- m g: how many times its weight the grasp could hold by the settled forces
-             safety_factor_predicted = (function()
-               local low
-               for _, d in ipairs(h.results or {}) do  -- a gravity run's max_value is m g
-                 if d.kind == "gravity" and type(d.predicted) == "number" and d.max_value > 0 then
-                   low = math.min(low or math.huge, d.predicted / d.max_value)
-                 end
-               end
-               return low and round(low, 3) or null
-             end)(),
-             -- the contacts after settling, with their normal forces (their sum is grip_force_N)
-             contacts = (function()
-               local t = {}
-               for _, c in ipairs(h.contacts or {}) do
-                 t[#t + 1] = { link = c.link_name, normal_force_N = round(c.normal_force, 4), p = vec_round(c.p, 6) }
-               end
-               return t
-             end)() },
+    hold = M.hold_record(h),
     times_ms = times,
     image = cand.image or null, hand_image = cand.hand_image or null,
   }

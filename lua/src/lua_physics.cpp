@@ -8,6 +8,7 @@
 #include <graspsim/engine/world_render.h>
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
+#include <graspsim/planner/format.h>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,12 @@ json phys_vec(const Eigen::VectorXd& v) {
   json a = json::array();
   for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
   return a;
+}
+// a transform as its 4 x 4 matrix, an array of rows (as push_transform)
+json phys_transform(const Eigen::Isometry3d& X) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({X.matrix()(r, 0), X.matrix()(r, 1), X.matrix()(r, 2), X.matrix()(r, 3)});
+  return rows;
 }
 // finite numbers only (JSON has no infinities): "no value" becomes null
 json phys_num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -109,6 +116,8 @@ json phys_hold(const HoldResult& h) {
           {"settle_rotation_deg", h.settle_rotation_deg},
           {"settle_speed", h.settle_speed},
           {"settle_angular_speed_deg", h.settle_angular_speed_deg},
+          {"settled_object_pose", phys_transform(h.X_WO_settled)},
+          {"settled_posture", h.q_settled.size() > 0 ? phys_vec(h.q_settled) : json(nullptr)},
           {"grip_force", h.grip_force},
           {"squeeze_force", h.squeeze_force},
           {"squeeze_status", h.squeeze_status},
@@ -318,14 +327,27 @@ int l_penetration(lua_State* L) {
 }
 
 // graspsim.physics.render(path, hand, mesh, q, {pose, object_pose, width, height, view, up,
-//   contacts = true}) -> true | nil, message: the grasp with its contacts marked
+//   contacts = true | false | {{p, n, normal_force}, ...}, force_scale (m per N), caption,
+//   hand_alpha (the hand's opacity, (0, 1])})
+//   -> true | nil, message: the grasp with its contacts marked (force arrows with force_scale)
 int l_render(lua_State* L) {
   return fallible(L, [&] {
     const std::string path = check_string(L, 1);
     const HandModel& m = check_hand(L, 2);
     const auto mesh = check_mesh_shared(L, 3);
     const Eigen::VectorXd q = check_vector(L, 4, m.num_joints());
-    check_options(L, 5, {"pose", "object_pose", "width", "height", "view", "up", "contacts"});
+    check_options(L, 5, {"pose", "object_pose", "width", "height", "view", "up", "contacts", "force_scale", "caption",
+                         "hand_alpha"});
+    // contacts: true (the posed grasp's, no forces), false, or an array of {p, n, normal_force}
+    // (e.g. a hold result's), read as JSON before anything can raise past C++ objects
+    json given;
+    bool own_contacts = true;
+    if (has_option(L, 5, "contacts")) {
+      lua_getfield(L, 5, "contacts");
+      if (lua_istable(L, -1)) given = to_json(L, lua_gettop(L));
+      else own_contacts = lua_toboolean(L, -1) != 0;
+      lua_pop(L, 1);
+    }
     World world;
     const int hand = world.add_hand(m, opt_transform(L, 5, "pose", Eigen::Isometry3d::Identity()));
     ObjectOptions oo;
@@ -338,7 +360,29 @@ int l_render(lua_State* L) {
     ro.height_px = static_cast<int>(opt_integer(L, 5, "height", ro.height_px));
     ro.view_W = opt_vec3(L, 5, "view", ro.view_W);
     ro.up_W = opt_vec3(L, 5, "up", ro.up_W);
-    if (opt_boolean(L, 5, "contacts", true)) ro.contacts = world_contacts(world, hand, obj);
+    ro.contact_force_scale = opt_number(L, 5, "force_scale", ro.contact_force_scale);
+    ro.caption = opt_string(L, 5, "caption", ro.caption);
+    const double alpha = opt_number(L, 5, "hand_alpha", 1.0);
+    if (!(alpha > 0.0 && alpha <= 1.0)) throw ArgError(5, "hand_alpha must be in (0, 1], got " + format_number(alpha));
+    ro.hand.skin.a = ro.hand.palm.a = static_cast<float>(alpha);
+    if (given.is_array()) {
+      for (size_t i = 0; i < given.size(); ++i) {
+        const json& c = given[i];
+        auto vec = [&](const char* key) {
+          if (!c.is_object() || !c.contains(key) || !c[key].is_array() || c[key].size() != 3 || !c[key][0].is_number() ||
+              !c[key][1].is_number() || !c[key][2].is_number())
+            throw ArgError(5, "contacts[" + std::to_string(i + 1) + "]." + key + " is not {x, y, z}");
+          return Eigen::Vector3d(c[key][0].get<double>(), c[key][1].get<double>(), c[key][2].get<double>());
+        };
+        WorldContact w;
+        w.p_W = vec("p");
+        w.n_W = vec("n").normalized();
+        if (c.contains("normal_force") && c["normal_force"].is_number()) w.normal_force = c["normal_force"].get<double>();
+        ro.contacts.push_back(w);
+      }
+    } else if (own_contacts) {
+      ro.contacts = world_contacts(world, hand, obj);
+    }
     write_png(render_world(world, ro), path);
     lua_pushboolean(L, 1);
     return 1;

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # graspsim hold without a pose: the planner's best grasp (a wrap round a 32 mm handle, not a
 # claw beside it), held with the full test: the breakaway table with a prediction per run,
-# hold.json and hold.png written; a bad option exits 2 with nothing run
+# hold.json (with report.json's hold record: breakaway per run, grip_force_N, friction),
+# hold.png (two views, the force arrows' scale written on it) and breakaway.png written; a bad
+# option exits 2 with nothing run
 set -u
 exe=$1 out=$2
 rm -rf "$out"
@@ -21,7 +23,8 @@ grep -q "^grasp: the planner's best" "$out/stdout" || fail "no planned grasp: $(
 grep -qE "^closed: ([6-9]|1[0-9]) links touch" "$out/stdout" || fail "not a wrap: $(grep '^closed' "$out/stdout")"
 grep -qE "^gravity -z +yes" "$out/stdout" || fail "gravity -z not held: $(grep '^gravity' "$out/stdout")"
 [ "$(grep -cE '^(force|torque) ' "$out/stdout")" -eq 20 ] || fail "expected 20 force and torque ramps"
-[ -s "$out/h/hold.json" ] && [ -s "$out/h/hold.png" ] || fail "hold.json or hold.png missing"
+[ -s "$out/h/hold.json" ] && [ -s "$out/h/hold.png" ] && [ -s "$out/h/breakaway.png" ] ||
+  fail "hold.json, hold.png or breakaway.png missing"
 cat >"$out/check.lua" <<LUA
 local f = assert(io.open("$out/h/hold.json"))
 local j = assert(graspsim.json_decode(f:read("a")))
@@ -30,6 +33,20 @@ for _, r in ipairs(j.result.hold.results) do
   if r.kind == "force" and type(r.predicted) == "number" then n = n + 1 end
 end
 assert(n >= 10, ("only %d force ramps have a prediction"):format(n))
+-- the hold record: every run with its kind, direction and measured and predicted breakaway
+local h = j.hold
+assert(type(h.grip_force_N) == "number" and h.grip_force_N > 0, "no grip_force_N")
+assert(type(h.friction) == "number" and h.friction > 0, "no friction")
+assert(#h.breakaway == #j.result.hold.results, "breakaway: one entry per run")
+local ramps = 0
+for _, b in ipairs(h.breakaway) do
+  assert(b.kind and b.direction and b.capped ~= nil, "breakaway entry without kind, direction or capped")
+  if b.kind ~= "gravity" then
+    assert(type(b.measured) == "number", b.name .. ": no measured breakaway")
+    ramps = ramps + 1
+  end
+end
+assert(ramps == 21, ("expected 21 ramps, got %d"):format(ramps))
 LUA
 "$exe" run "$out/check.lua" || fail "hold.json lacks the predictions"
 "$exe" hold "$out/handle.obj" --pose 1,2,3 --out "$out/bad" >"$out/stdout" 2>"$out/stderr"

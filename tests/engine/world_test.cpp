@@ -220,6 +220,47 @@ TEST(World, RenderShowsTheHand) {
   EXPECT_LT(std::abs(int(corner[0]) - int(corner[2])), 6);
 }
 
+// contact force arrows (contact_force_scale): an arrow's length is its normal force x the
+// scale, so twice the force draws about twice the arrow's pixels; the caption is written
+TEST(World, ForceArrowsScaleWithTheForce) {
+  World world(WorldOptions{});
+  auto red_pixels = [&](double force, const std::string& caption) {
+    WorldRenderOptions o;
+    o.width_px = o.height_px = 300;
+    o.camera = Camera{};
+    o.camera->eye_W = Eigen::Vector3d(0.0, -0.3, 0.0);
+    o.camera->target_W = Eigen::Vector3d::Zero();
+    o.camera->up_W = Eigen::Vector3d::UnitZ();
+    o.camera->width_px = o.camera->height_px = 300;
+    WorldContact c;
+    c.p_W = Eigen::Vector3d::Zero();
+    c.n_W = Eigen::Vector3d::UnitX();  // across the view
+    c.normal_force = force;
+    o.contacts = {c};
+    o.contact_radius = 0.001;
+    o.contact_force_scale = 0.01;  // 10 mm per N
+    o.caption = caption;
+    const Image img = render_world(world, o);
+    int red = 0, dark = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const auto p = img.pixel(x, y);
+        red += p[0] > 150 && p[1] < 90 && p[2] < 90;
+        dark += y > img.height - 30 && p[0] < 60 && p[1] < 60 && p[2] < 60;
+      }
+    return std::pair(red, dark);
+  };
+  const auto [one, no_text] = red_pixels(2.0, "");
+  const auto [two, text] = red_pixels(4.0, "1 N = 10 mm");
+  EXPECT_GT(one, 50);
+  EXPECT_NEAR(static_cast<double>(two) / one, 2.0, 0.5);
+  EXPECT_EQ(no_text, 0);
+  EXPECT_GT(text, 20);
+  WorldRenderOptions bad;
+  bad.contact_force_scale = -1.0;
+  EXPECT_THROW(render_world(world, bad), InputError);
+}
+
 }  // namespace
 }  // namespace gs
 

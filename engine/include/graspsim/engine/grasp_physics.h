@@ -279,6 +279,9 @@ struct HoldResult {
   bool settled = false;  // the object stayed within the thresholds while the fingers squeezed
   double settle_translation = 0.0, settle_rotation_deg = 0.0;  // largest during settling
   double settle_speed = 0.0, settle_angular_speed_deg = 0.0;    // at the end, mean over rest_window (m/s, deg/s)
+  // the settled state every run starts from: the object's pose (world) and the hand's posture
+  Eigen::Isometry3d X_WO_settled = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd q_settled;
   std::vector<WorldContact> contacts;  // after settling, with normal forces (N)
   double grip_force = 0.0;             // sum of the contact normal forces after settling, N
   // the muscle grip's planned squeeze: the finger contacts' normal forces of the internal

@@ -9,6 +9,7 @@
 #include <graspsim/engine/world.h>
 
 #include <optional>
+#include <string>
 
 namespace gs {
 
@@ -26,7 +27,12 @@ struct WorldRenderOptions {
   std::vector<WorldContact> contacts;
   double contact_radius = 0.003;       // m
   double contact_normal_length = 0.02;  // m
+  // m per N (> 0): each contact's line is an arrow of its normal force (WorldContact::
+  // normal_force) x this, pushing into the object; 0: lines of contact_normal_length
+  double contact_force_scale = 0.0;
   Color contact_color{0.9f, 0.1f, 0.1f, 1.0f};
+  // text written at the image's lower left (e.g. the arrows' scale); empty: none
+  std::string caption;
 };
 
 // throws InputError for a bad camera or sizes (see render_scene)
