@@ -1027,24 +1027,32 @@ function M.plan(ctx, object, opts)
   end)
   -- at most aligning_shapes - 1 shapes of one kind, so that both kinds are tried
   local per_kind = {}
-  -- a second pass with the distance threshold relaxed by relax_threshold when no power shape
-  -- fits (scans leave samples a little off a curved wall: the YCB mug fits power_sphere at
-  -- 10 mm; the drill's handle the small-diameter wrap)
+  -- a second pass with the distance threshold relaxed by relax_threshold when no power shape a
+  -- person would use at the object's size (prior > 0) fits (scans leave samples a little off a
+  -- curved wall: the YCB mug fits power_sphere at 10 mm; the drill's handle the small-diameter
+  -- wrap, where only the light-tool grasp fits at 8 mm)
   local found = {}
   plan.times.align = 0
   local thresholds = { o.distance_threshold }
   if o.relax_threshold then thresholds[2] = o.distance_threshold * o.relax_threshold end
   local done = {}
   for pass, threshold in ipairs(thresholds) do
-    -- the relaxed pass only when the first found no power shape (a person takes a tool by
-    -- its handle when it can; each shape tried costs 10-400 ms)
-    if pass > 1 and ((per_kind.power or 0) > 0 or not kinds.power) and #found > 0 then break end
+    -- the relaxed pass only when the first found no power shape of a positive prior (a person
+    -- takes a tool by its handle when it can; each shape tried costs 10-400 ms)
+    local human_power = false
+    for _, a in ipairs(found) do
+      human_power = human_power or (a.kind == "power" and (a.prior or 0) > 0)
+    end
+    if pass > 1 and (human_power or not kinds.power) and #found > 0 then break end
+    -- the relaxed pass looks for one more power shape, on top of what was found
+    local limit = pass > 1 and #found + 1 or o.aligning_shapes
     local tried = 0
     for _, r in ipairs(order) do
-      if tried >= o.shapes or #found >= o.aligning_shapes then break end
-      local kind_full = (per_kind[r.kind] or 0) >= math.max(1, o.aligning_shapes - 1)
+      if tried >= o.shapes or #found >= limit then break end
+      local kind_full = pass == 1 and (per_kind[r.kind] or 0) >= math.max(1, o.aligning_shapes - 1)
+      local wanted = pass == 1 or r.kind == "power"
       if not kind_full then tried = tried + 1 end
-      if not done[r.name] and not kind_full then
+      if not done[r.name] and not kind_full and wanted then
         say(("aligning %s (distance threshold %.1f mm)"):format(r.name, threshold * 1000))
         local a = M.align(ctx, object, r.name, { epsilon_d = o.epsilon_d, distance_threshold = threshold })
         plan.times.align = plan.times.align + a.seconds
@@ -1066,7 +1074,7 @@ function M.plan(ctx, object, opts)
         end
         if #a.alignments > 0 then
           found[#found + 1] = a
-          a.prior = r.prior
+          a.prior, a.kind = r.prior, r.kind
           done[r.name] = true
           per_kind[r.kind] = (per_kind[r.kind] or 0) + 1
           record.kept = #a.alignments
