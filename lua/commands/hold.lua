@@ -148,6 +148,9 @@ local pipeline = require "graspsim.pipeline"
 local json_path = graspsim.path_join(out, "hold.json")
 -- hold: the record report.json has per candidate (breakaway per run, grip_force_N, friction)
 local record = pipeline.hold_record(held or h)
+local function factor(v) return type(v) == "number" and ("%.2f"):format(v) or "-" end
+print(("safety factor (smallest breakaway force / m g): measured %s, predicted %s"):format(
+  factor(record.safety_factor), factor(record.safety_factor_predicted)))
 assert(graspsim.write_file_atomic(json_path, graspsim.json_encode({ mesh = rest[1], pose = pose, hold = record,
   result = r })))
 local px = opt.size or 700

@@ -1328,6 +1328,21 @@ function M.hold_record(h)
              end
              return t
            end)(),
+           -- the smallest measured breakaway force (the force ramps, a ramp held to its cap
+           -- counting its cap) over the weight m g; null without force ramps
+           safety_factor = (function()
+             local low, weight
+             for _, d in ipairs(h.results or {}) do
+               if d.kind == "gravity" then weight = d.max_value end
+             end
+             weight = weight or (h.mass and h.mass * 9.81)
+             for _, d in ipairs(h.results or {}) do
+               if d.kind == "force" and weight and weight > 0 then
+                 low = math.min(low or math.huge, d.held_value / weight)
+               end
+             end
+             return low and round(low, 3) or null
+           end)(),
            -- the smallest predicted breakaway along the six gravity directions over the weight
            -- m g: how many times its weight the grasp could hold by the settled forces
            safety_factor_predicted = (function()

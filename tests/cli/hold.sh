@@ -22,6 +22,7 @@ rc=$?
 grep -q "^grasp: the planner's best" "$out/stdout" || fail "no planned grasp: $(head -3 "$out/stdout")"
 grep -qE "^closed: ([6-9]|1[0-9]) links touch" "$out/stdout" || fail "not a wrap: $(grep '^closed' "$out/stdout")"
 grep -qE "^gravity -z +yes" "$out/stdout" || fail "gravity -z not held: $(grep '^gravity' "$out/stdout")"
+grep -qE "^safety factor .*measured [0-9]" "$out/stdout" || fail "no measured safety factor: $(grep '^safety' "$out/stdout")"
 [ "$(grep -cE '^(force|torque) ' "$out/stdout")" -eq 20 ] || fail "expected 20 force and torque ramps"
 [ -s "$out/h/hold.json" ] && [ -s "$out/h/hold.png" ] && [ -s "$out/h/breakaway.png" ] ||
   fail "hold.json, hold.png or breakaway.png missing"
@@ -47,6 +48,7 @@ for _, b in ipairs(h.breakaway) do
   end
 end
 assert(ramps == 21, ("expected 21 ramps, got %d"):format(ramps))
+assert(type(h.safety_factor) == "number" and h.safety_factor > 1, "the wrap's measured safety factor: " .. tostring(h.safety_factor))
 LUA
 "$exe" run "$out/check.lua" || fail "hold.json lacks the predictions"
 "$exe" hold "$out/handle.obj" --pose 1,2,3 --out "$out/bad" >"$out/stdout" 2>"$out/stderr"
