@@ -60,15 +60,8 @@ if planned then
   pose = nil
 elseif opt.pose then
   local p = numbers(opt.pose, 6, "pose")
-  local cr, sr = math.cos(p[4] * deg), math.sin(p[4] * deg)
-  local cp, sp = math.cos(p[5] * deg), math.sin(p[5] * deg)
-  local cy, sy = math.cos(p[6] * deg), math.sin(p[6] * deg)
-  pose = {
-    { cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, p[1] },
-    { sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, p[2] },
-    { -sp, cp * sr, cp * cr, p[3] },
-    { 0, 0, 0, 1 },
-  }
+  local la = require "graspsim.linalg"
+  pose = la.mul(la.translation { p[1], p[2], p[3] }, la.rpy(p[4] * deg, p[5] * deg, p[6] * deg))
 else
   local a = opt.approach and numbers(opt.approach, 3, "approach") or { 0, 0, -1 }
   pose = graspsim.physics.place(hand, mesh, { approach = a, roll = (opt.roll or 0) * deg, posture = q0 })

@@ -6,13 +6,20 @@
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
 --               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
 --               [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M]
+--               [--at FORWARD,LEFT,UP] [--rotate ROLL,PITCH,YAW] [--table] [--table-size X,Y]
 -- The automatic level of the thesis (Table 3.1): up to four hand shapes of the database that
 -- fit the object (power first), their alignments grouped, the upper body reaching each wrist
 -- pose (unreachable poses rejected, awkward ones ranked down), fingertip refinement, the palm
 -- seated on the surface, the fingers closed, the Ferrari-Canny quality, the validity check and
 -- the physics hold test on the valid candidates, best first, until one holds. Without MESH it
 -- plans on a built-in object (a tool handle: a cylinder 40 mm across and 140 mm long, upright).
--- The object's centre of mass is put in front of the grasping shoulder. Writes into DIR
+-- The object's centre of mass is put in front of the grasping shoulder, or, with --at (metres,
+-- the person's frame: origin on the floor midway between the heels, x forward, y to the left,
+-- z up), the centre of the lowest face of its bounding box goes there; --rotate (degrees,
+-- Rz(yaw) Ry(pitch) Rx(roll)) turns it first; --table puts a horizontal table top under it at
+-- the height of its lowest point (--table-size X,Y in metres; default the object's footprint
+-- plus 0.3 m, at least 0.6 x 0.4 m): no hand collider may go below its top, approaches through
+-- it are dropped, and the hold test lifts the object off it. Writes into DIR
 -- (default out/plan): report.json, report.html (open it in a browser), candidate_<rank>.png
 -- (upper body and hand) and candidates.png; all or nothing. Prints a summary table; progress
 -- goes to stderr (--quiet silences it).
@@ -34,13 +41,15 @@ local pipeline = require "graspsim.pipeline"
 local usage = "graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K] " ..
   "[--count N] [--shapes N] [--kinds LIST] [--no-refine] [--hold full|gravity|none] [--hold-top N] " ..
   "[--side right|left] [--preset NAME] [--stature M] [--density KG_M3] [--mass KG] [--friction MU] " ..
-  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M]"
+  "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M] " ..
+  "[--at FORWARD,LEFT,UP] [--rotate ROLL,PITCH,YAW] [--table] [--table-size X,Y]"
 local opt, rest = args.parse({...}, {
   out = "string", units = "string", scale = "number", seed = "integer", k = "integer",
   count = "integer", shapes = "integer", kinds = "string", no_refine = "flag", hold = "string",
   hold_top = "integer", side = "string", preset = "string", stature = "number", density = "number",
   mass = "number", friction = "number", size = "integer", no_images = "flag", quiet = "flag",
   body = "string", db = "string", workers = "integer", near = "string", radius = "number", grip = "number", torsional_friction = "number",
+  at = "string", rotate = "string", table = "flag", table_size = "string",
 }, usage)
 if #rest > 1 then graspsim.usage_error("expected at most one mesh file, got " .. #rest .. "\nusage: " .. usage) end
 
@@ -72,6 +81,26 @@ if opt.near then
   near = {}
   for w in opt.near:gmatch("[^,]+") do near[#near + 1] = tonumber(w) and tonumber(w) * factor end
   check(#near == 3 and near[1] and near[2] and near[3], ("--near must be X,Y,Z (three numbers), got '%s'"):format(opt.near))
+end
+-- three comma-separated numbers of an option (nil when not given)
+local function triple(name, value, what)
+  if value == nil then return nil end
+  local t = {}
+  for w in value:gmatch("[^,]+") do t[#t + 1] = tonumber(w) end
+  check(#t == 3 and t[1] and t[2] and t[3] and math.abs(t[1]) < math.huge and math.abs(t[2]) < math.huge
+    and math.abs(t[3]) < math.huge, ("--%s must be %s (three numbers), got '%s'"):format(name, what, value))
+  return t
+end
+local at = triple("at", opt.at, "FORWARD,LEFT,UP in metres")
+local rotate = triple("rotate", opt.rotate, "ROLL,PITCH,YAW in degrees")
+local support = opt.table or nil
+if opt.table_size then
+  check(opt.table, "--table-size goes with --table")
+  local t = {}
+  for w in opt.table_size:gmatch("[^,]+") do t[#t + 1] = tonumber(w) end
+  check(#t == 2 and t[1] and t[2] and t[1] > 0 and t[2] > 0 and t[1] < 100 and t[2] < 100,
+    ("--table-size must be X,Y (two positive numbers, metres), got '%s'"):format(opt.table_size))
+  support = { size = t }
 end
 local kinds
 if opt.kinds then
@@ -105,7 +134,7 @@ if not ok_setup then input_error(tostring(ctx)) end
 
 local object, oerr
 local object_opts = { units = opt.units, scale = opt.scale, density = opt.density, mass = opt.mass, friction = opt.friction,
-  torsional_friction = opt.torsional_friction }
+  torsional_friction = opt.torsional_friction, at = at, rotate_deg = rotate, support = support }
 if rest[1] then
   object, oerr = pipeline.object(ctx, rest[1], object_opts)
 else

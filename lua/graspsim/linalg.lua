@@ -68,6 +68,18 @@ function M.rotate(X, v)
     X[3][1] * v[1] + X[3][2] * v[2] + X[3][3] * v[3],
   }
 end
+-- the rotation Rz(yaw) Ry(pitch) Rx(roll) (rad) as a transform: roll about x first, then
+-- pitch about y, then yaw about z, all about the fixed axes
+function M.rpy(roll, pitch, yaw)
+  local cr, sr, cp, sp, cy, sy = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
+  return {
+    { cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, 0 },
+    { sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, 0 },
+    { -sp, cp * sr, cp * cr, 0 },
+    { 0, 0, 0, 1 },
+  }
+end
+
 function M.position(X) return { X[1][4], X[2][4], X[3][4] } end
 -- column j (1..3) of the rotation: frame B's axis j in frame A
 function M.axis(X, j) return { X[1][j], X[2][j], X[3][j] } end

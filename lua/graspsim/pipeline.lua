@@ -80,6 +80,18 @@ M.object_defaults = {
   -- object is with the upper arm hanging and the forearm horizontal, from the body model's
   -- segment lengths: shoulder 0.285 S above the pelvis, upper arm 0.186 S, forearm 0.146 S)
   position = false,      -- {x, y, z} in W overrides it
+  -- placement where the person is (issue 23; W is the person's frame: origin on the floor
+  -- midway between the heels, x forward, y to the left, z up): rotate_deg = {roll, pitch, yaw}
+  -- turns the object first (Rz(yaw) Ry(pitch) Rx(roll), about the fixed axes); at = {forward,
+  -- left, up} (m) is where the centre of the lowest face of its bounding box, in that
+  -- orientation, goes (else the default above, for the centre of mass)
+  at = false,
+  rotate_deg = false,
+  -- a horizontal support (a table top) under the object at the height of its lowest point:
+  -- true, or {size = {x, y}} (m; default the object's footprint plus 0.3 m each way, at least
+  -- 0.6 x 0.4 m), centred under the footprint. No hand collider may go below its top (more
+  -- than validate_defaults.max_penetration); the hold test lifts the object off it
+  support = false,
   density = 1000.0,      -- kg/m^3 for the physics (water)
   mass = false,          -- kg; required for an open mesh (no volume)
   -- the friction coefficient of the hand-object pair, the one number the quality (its cone)
@@ -132,10 +144,45 @@ function M.object(ctx, source, opts)
   end
   local S = ctx.stature
   local side_sign = ctx.side == "left" and 1 or -1
-  local p_WC = o.position or la.apply(ctx.pelvis_pose, { 0.19 * S, side_sign * 0.10 * S, 0.09 * S })
-  local X_WO = la.translation(la.sub(p_WC, info.centroid))
+  local function triple(v, what)
+    if not (type(v) == "table" and #v == 3 and type(v[1]) == "number" and type(v[2]) == "number"
+        and type(v[3]) == "number" and v[1] == v[1] and v[2] == v[2] and v[3] == v[3]
+        and math.abs(v[1]) < math.huge and math.abs(v[2]) < math.huge and math.abs(v[3]) < math.huge) then
+      error(("pipeline.object: %s must be three finite numbers, got %s"):format(what, tostring(v)), 3)
+    end
+    return v
+  end
+  if o.at and o.position then error("pipeline.object: at and position exclude each other", 2) end
+  local R = la.identity()
+  if o.rotate_deg then
+    local r = triple(o.rotate_deg, "rotate_deg")
+    R = la.rpy(math.rad(r[1]), math.rad(r[2]), math.rad(r[3]))
+  end
+  local X_WO
+  if o.at then
+    local at = triple(o.at, "at")
+    local b = mesh:bounds(R)
+    local bottom = { 0.5 * (b.min[1] + b.max[1]), 0.5 * (b.min[2] + b.max[2]), b.min[3] }
+    X_WO = la.mul(la.translation(la.sub(at, bottom)), R)
+  else
+    local p_WC = o.position and triple(o.position, "position") or
+      la.apply(ctx.pelvis_pose, { 0.19 * S, side_sign * 0.10 * S, 0.09 * S })
+    X_WO = la.mul(la.translation(la.sub(p_WC, la.rotate(R, info.centroid))), R)
+  end
   local name = o.name or (path and path:match("([^/]+)$") or info.name)
-  return { mesh = mesh, info = info, name = name, path = path, X_WO = X_WO, warnings = warnings,
+  local support
+  if o.support then
+    local b = mesh:bounds(X_WO)
+    local size = type(o.support) == "table" and o.support.size or
+      { math.max(0.6, b.max[1] - b.min[1] + 0.3), math.max(0.4, b.max[2] - b.min[2] + 0.3) }
+    if not (type(size) == "table" and type(size[1]) == "number" and type(size[2]) == "number" and size[1] > 0
+        and size[2] > 0 and size[1] < math.huge and size[2] < math.huge) then
+      error(("pipeline.object: support.size must be two positive numbers (m), got %s"):format(tostring(size)), 2)
+    end
+    support = { top = b.min[3], center = { 0.5 * (b.min[1] + b.max[1]), 0.5 * (b.min[2] + b.max[2]) },
+                size = { size[1], size[2] }, thickness = 0.03 }
+  end
+  return { mesh = mesh, info = info, name = name, path = path, X_WO = X_WO, warnings = warnings, support = support,
            density = o.density, mass = o.mass or nil, friction = o.friction, torsional_friction = o.torsional_friction,
            form = M.object_form(info) }
 end
@@ -272,6 +319,27 @@ function M.filter_alignments(aligned, keep, counter)
   r.alignments = kept
   r[counter] = #aligned.alignments - #kept
   return r
+end
+
+-- the hand's clearance above the object's support (m: the lowest collider's height above the
+-- table top, < 0 below it) and that collider's name, for posture q at X_WH; nil without one
+function M.support_clearance(ctx, object, q, X_WH)
+  if not object.support then return nil end
+  local low, name = math.huge, nil
+  for _, c in ipairs(ctx.hand:plane_clearance(q, X_WH, { 0, 0, 1 }, object.support.top)) do
+    if c.gap < low then low, name = c.gap, c.name end
+  end
+  return low, name
+end
+
+-- the alignments whose hand (in the alignment's posture) stays above the support (at most
+-- max_penetration below its top: approaches through the table are dropped before any
+-- expensive stage); rejected_support counts the others
+function M.support_filter(ctx, object, aligned)
+  local limit = M.validate_defaults.max_penetration
+  return M.filter_alignments(aligned, function(a)
+    return M.support_clearance(ctx, object, a.q or ctx.db:grasp(aligned.shape).q, la.mul(object.X_WO, a.pose)) >= -limit
+  end, "rejected_support")
 end
 
 M.cluster_defaults = { k = 4, rotation_scale = 0.05 }
@@ -783,6 +851,11 @@ function M.validate(ctx, object, cand, opts)
     end
   end
   for _, r in ipairs(M.posture_reasons(ctx, cand, touching, o)) do reasons[#reasons + 1] = r end
+  local above, lowest = M.support_clearance(ctx, object, cand.q, cand.X_WH)
+  if above and above < -o.max_penetration then
+    reasons[#reasons + 1] = ("the %s is %.1f mm below the support's top"):format(lowest:gsub("_", " "), -above * 1000)
+  end
+  cand.support_clearance = above
   cand.validity = { valid = #reasons == 0, reasons = reasons, penetration = depth,
                     deepest = deepest and deepest.name or nil, touching = count, colliders = cl,
                     hold_tested = h ~= nil and h.status == "ok" }
@@ -802,6 +875,12 @@ function M.render_world(ctx, object)
     object.render_hand = w:add_hand(ctx.hand)
     object.render_body = w:add_body(ctx.body, { pelvis_pose = ctx.pelvis_pose })
     w:add_object(object.mesh, { pose = object.X_WO, color = { 0.85, 0.75, 0.35 } })
+    local sp = object.support
+    if sp then
+      -- the table top: a slab whose top face is the support's
+      w:add_object(graspsim.mesh.box{ size = { sp.size[1], sp.size[2], sp.thickness }, name = "support" }, {
+        pose = la.translation { sp.center[1], sp.center[2], sp.top - 0.5 * sp.thickness }, color = { 0.55, 0.42, 0.30 } })
+    end
     object.render_world = w
   end
   return object.render_world
@@ -1064,6 +1143,10 @@ function M.plan(ctx, object, opts)
         if o.near and #a.alignments > 0 then
           a = near_filter(ctx, a, o.near, o.radius)
           record.rejected_region = a.rejected_region
+        end
+        if object.support and #a.alignments > 0 then
+          a = M.support_filter(ctx, object, a)
+          record.rejected_support = a.rejected_support
         end
         -- the reach prior (keeps the unfiltered set when it leaves nothing: the upper body then
         -- judges them all)
@@ -1412,6 +1495,8 @@ function M.candidate_record(ctx, cand)
     contacts_per_part = v.touching or null,
     -- the deepest overlap of any collider with the object (exact mesh distance)
     penetration_mm = v.penetration and round(v.penetration * 1000, 3) or null,
+    -- the lowest hand collider's height above the support's top (null without a support)
+    support_clearance_mm = cand.support_clearance and round(cand.support_clearance * 1000, 3) or null,
     deepest_collider = v.deepest or null,
     quality = { status = q.status or null, epsilon = q.epsilon and round(q.epsilon, 8) or null,
                 force_closure = q.force_closure == nil and null or q.force_closure, mu = q.mu or null,
@@ -1556,6 +1641,9 @@ function M.report(ctx, object, plan, opts)
     object = { name = object.name, path = object.path or graspsim.json_null, units = o.units or "m",
                scale = o.scale or 1, closed = info.closed, volume_m3 = info.volume, area_m2 = info.area,
                extent_m = vec_round(la.sub(info.bbox_max, info.bbox_min), 6), X_WO = object.X_WO,
+               support = object.support and { top_m = round(object.support.top, 6),
+                 center_m = vec_round({ object.support.center[1], object.support.center[2], 0 }, 6),
+                 size_m = { round(object.support.size[1], 6), round(object.support.size[2], 6) } } or null,
                warnings = object.warnings,
                summary = ("%.0f x %.0f x %.0f mm, %s"):format((info.bbox_max[1] - info.bbox_min[1]) * 1000,
                  (info.bbox_max[2] - info.bbox_min[2]) * 1000, (info.bbox_max[3] - info.bbox_min[3]) * 1000,

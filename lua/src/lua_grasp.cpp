@@ -46,19 +46,6 @@ struct LuaObject {
 LuaDatabase& db_check(lua_State* L, int idx) { return check_object<LuaDatabase>(L, idx, kDatabaseClass); }
 LuaObject& obj_check(lua_State* L, int idx) { return check_object<LuaObject>(L, idx, kObjectClass); }
 
-void set_string(lua_State* L, const char* key, const std::string& v) {
-  lua_pushstring(L, v.c_str());
-  lua_setfield(L, -2, key);
-}
-void set_number(lua_State* L, const char* key, double v) {
-  lua_pushnumber(L, v);
-  lua_setfield(L, -2, key);
-}
-void set_integer(lua_State* L, const char* key, lua_Integer v) {
-  lua_pushinteger(L, v);
-  lua_setfield(L, -2, key);
-}
-
 void push_samples(lua_State* L, const std::vector<SurfaceSample>& s) {
   lua_createtable(L, static_cast<int>(s.size()), 0);
   for (size_t i = 0; i < s.size(); ++i) {
@@ -449,20 +436,7 @@ int m_obj_clearance(lua_State* L) {
     KinematicState st;
     forward_kinematics(hand.tree, q, &st);
     const std::vector<ColliderClearance> cs = hand_clearances(hand, st, *o.distance, X_OH, co);
-    lua_createtable(L, static_cast<int>(cs.size()), 0);
-    for (size_t i = 0; i < cs.size(); ++i) {
-      const ColliderClearance& c = cs[i];
-      lua_createtable(L, 0, 6);
-      set_string(L, "name", c.name);
-      lua_pushboolean(L, c.capsule);
-      lua_setfield(L, -2, "capsule");
-      set_integer(L, "link", c.link + 1);
-      set_string(L, "finger", c.finger < 0 ? "palm" : finger_name(static_cast<Finger>(c.finger)));
-      set_number(L, "gap", std::isfinite(c.gap) ? c.gap : HUGE_VAL);
-      push_vec3(L, c.p_O);
-      lua_setfield(L, -2, "p");
-      lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
-    }
+    push_clearances(L, cs);
     return 1;
   });
 }

@@ -2,6 +2,7 @@
 // in radians, lengths in metres, joint indices 1-based as in Lua.
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
+#include <graspsim/planner/hand_clearance.h>
 #include <graspsim/planner/hand_model.h>
 
 #include <memory>
@@ -203,13 +204,31 @@ int m_hand_fk(lua_State* L) {
   });
 }
 
+// hand:plane_clearance(q, X_WH, n, d) -> {{name, capsule, link (1-based, 0 = palm), finger
+// (name or "palm"), gap, p}, ...}: every collider's height above the plane n . p = d (frame W,
+// n unit and up; a support's top), < 0 below it; p the collider's lowest point
+int m_hand_plane_clearance(lua_State* L) {
+  return guarded(L, [&] {
+    const HandModel& m = hand_check(L, 1);
+    const Eigen::VectorXd q = hand_check_q(L, 2, m);
+    const Eigen::Isometry3d X_WH = check_transform(L, 3);
+    const Eigen::Vector3d n = check_vec3(L, 4);
+    const double d = luaL_checknumber(L, 5);
+    KinematicState s;
+    forward_kinematics(m.tree, q, &s);
+    const std::vector<ColliderClearance> cs = hand_plane_clearances(m, s, X_WH, n, d);
+    push_clearances(L, cs);
+    return 1;
+  });
+}
+
 const luaL_Reg kHandFuncs[] = {
     {"load", l_hand_load}, {"presets", l_hand_presets}, {"preset", l_hand_preset}, {nullptr, nullptr}};
 
 const luaL_Reg kHandMethods[] = {
     {"info", m_hand_info},       {"joints", m_hand_joints}, {"joint_index", m_hand_joint_index},
     {"posture", m_hand_posture}, {"postures", m_hand_postures}, {"set", m_hand_set},
-    {"fk", m_hand_fk},           {nullptr, nullptr}};
+    {"fk", m_hand_fk},           {"plane_clearance", m_hand_plane_clearance}, {nullptr, nullptr}};
 
 }  // namespace
 

@@ -6,6 +6,8 @@
 #include <graspsim/planner/mesh_primitives.h>
 #include <graspsim/planner/mesh_properties.h>
 
+#include <Eigen/Geometry>
+
 #include <memory>
 
 namespace gs::lua {
@@ -111,7 +113,25 @@ const luaL_Reg kMeshFuncs[] = {{"load", l_mesh_load},         {"box", l_mesh_box
                                {"sphere", l_mesh_sphere},     {"cylinder", l_mesh_cylinder},
                                {"capsule", l_mesh_capsule},   {nullptr, nullptr}};
 
-const luaL_Reg kMeshMethods[] = {{"info", m_mesh_info}, {nullptr, nullptr}};
+// mesh:bounds([X]) -> {min = {x, y, z}, max = {x, y, z}}: the box of the vertices mapped by
+// the transform X (default the identity), e.g. the object's box in a placed orientation
+int m_mesh_bounds(lua_State* L) {
+  return guarded(L, [&] {
+    const TriangleMesh& mesh = check_object<const TriangleMesh>(L, 1, kMeshClass);
+    const Eigen::Isometry3d X = lua_isnoneornil(L, 2) ? Eigen::Isometry3d::Identity() : check_transform(L, 2);
+    if (mesh.vertices.empty()) throw ArgError(1, "mesh '" + mesh.name + "' has no vertices");
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& v : mesh.vertices) box.extend(X * v);
+    lua_createtable(L, 0, 2);
+    push_vec3(L, box.min());
+    lua_setfield(L, -2, "min");
+    push_vec3(L, box.max());
+    lua_setfield(L, -2, "max");
+    return 1;
+  });
+}
+
+const luaL_Reg kMeshMethods[] = {{"info", m_mesh_info}, {"bounds", m_mesh_bounds}, {nullptr, nullptr}};
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 // The binding framework: argument and option readers that throw, Eigen and JSON conversions,
 // module tables. See lua_util.h for the rules.
 #include <graspsim/lua/lua_util.h>
+#include <graspsim/planner/hand_clearance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -493,6 +494,36 @@ Eigen::Isometry3d opt_transform(lua_State* L, int arg, const char* name,
 }
 
 void push_vec3(lua_State* L, const Eigen::Vector3d& v) { push_vector(L, v); }
+
+void push_clearances(lua_State* L, const std::vector<ColliderClearance>& cs) {
+  lua_createtable(L, static_cast<int>(cs.size()), 0);
+  for (size_t i = 0; i < cs.size(); ++i) {
+    const ColliderClearance& c = cs[i];
+    lua_createtable(L, 0, 6);
+    set_string(L, "name", c.name);
+    lua_pushboolean(L, c.capsule);
+    lua_setfield(L, -2, "capsule");
+    set_integer(L, "link", c.link + 1);
+    set_string(L, "finger", c.finger < 0 ? "palm" : finger_name(static_cast<Finger>(c.finger)));
+    set_number(L, "gap", std::isfinite(c.gap) ? c.gap : HUGE_VAL);
+    push_vec3(L, c.p_O);
+    lua_setfield(L, -2, "p");
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+}
+
+void set_string(lua_State* L, const char* key, const std::string& v) {
+  lua_pushstring(L, v.c_str());
+  lua_setfield(L, -2, key);
+}
+void set_number(lua_State* L, const char* key, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, -2, key);
+}
+void set_integer(lua_State* L, const char* key, lua_Integer v) {
+  lua_pushinteger(L, v);
+  lua_setfield(L, -2, key);
+}
 
 void push_vector(lua_State* L, const Eigen::VectorXd& v) {
   lua_createtable(L, static_cast<int>(v.size()), 0);

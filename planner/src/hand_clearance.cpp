@@ -222,4 +222,49 @@ double deepest_overlap(const std::vector<ColliderClearance>& clearances, int* in
   return worst;
 }
 
+std::vector<ColliderClearance> hand_plane_clearances(const HandModel& hand, const KinematicState& state,
+                                                     const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& n_W,
+                                                     double d) {
+  if (!n_W.allFinite() || std::abs(n_W.norm() - 1.0) > 1e-6 || !std::isfinite(d))
+    throw InputError("hand_plane_clearances: the plane's normal must be a unit vector and its offset finite");
+  std::vector<ColliderClearance> out;
+  auto pose = [&](int link) { return link < 0 ? X_WH : Eigen::Isometry3d(X_WH * state.X_BL[static_cast<size_t>(link)]); };
+  auto entry = [&](const std::string& name, bool capsule, int link) {
+    ColliderClearance c;
+    c.name = name;
+    c.capsule = capsule;
+    c.link = link;
+    c.finger = link < 0 ? -1 : static_cast<int>(hand.joint_finger[static_cast<size_t>(link)]);
+    return c;
+  };
+  for (const HandCapsule& cap : hand.capsules) {
+    const Eigen::Isometry3d X = pose(cap.link);
+    ColliderClearance c = entry(cap.name, true, cap.link);
+    for (const Eigen::Vector3d& p_L : {cap.p0_L, cap.p1_L}) {
+      const Eigen::Vector3d p = X * p_L;
+      const double h = n_W.dot(p) - d - cap.radius;
+      if (h < c.gap) {
+        c.gap = h;
+        c.p_O = p - cap.radius * n_W;
+      }
+    }
+    out.push_back(c);
+  }
+  for (const HandConvex& cv : hand.convexes) {
+    const Eigen::Isometry3d X = pose(cv.link);
+    ColliderClearance c = entry(cv.name, false, cv.link);
+    c.finger = -1;  // the palm prisms count as palm (as in hand_clearances)
+    for (const Eigen::Vector3d& p_L : cv.points_L) {
+      const Eigen::Vector3d p = X * p_L;
+      const double h = n_W.dot(p) - d;
+      if (h < c.gap) {
+        c.gap = h;
+        c.p_O = p;
+      }
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace gs

@@ -56,6 +56,10 @@
 #include <string_view>
 #include <vector>
 
+namespace gs {
+struct ColliderClearance;
+}  // namespace gs
+
 namespace gs::lua {
 
 // misuse of a binding by a script: wrong type or value of argument `arg` (1-based stack index,
@@ -188,6 +192,13 @@ Eigen::Isometry3d opt_transform(lua_State* L, int arg, const char* name,
 // `what` names the value in error messages ("argument", "option 'p_W'", ...).
 
 void push_vec3(lua_State* L, const Eigen::Vector3d& v);
+// the clearances of the hand's colliders (hand_clearance.h) as an array of {name, capsule,
+// link (1-based, 0 = palm), finger (a name or "palm"), gap (m, huge when unresolved), p}
+void push_clearances(lua_State* L, const std::vector<ColliderClearance>& clearances);
+// t[key] = v for the table on top of the stack
+void set_string(lua_State* L, const char* key, const std::string& v);
+void set_number(lua_State* L, const char* key, double v);
+void set_integer(lua_State* L, const char* key, lua_Integer v);
 void push_vector(lua_State* L, const Eigen::VectorXd& v);
 void push_matrix(lua_State* L, const Eigen::MatrixXd& m);
 void push_transform(lua_State* L, const Eigen::Isometry3d& X);

@@ -61,4 +61,13 @@ std::vector<ColliderClearance> hand_clearances(const HandModel& hand, const Kine
 // the deepest overlap over the colliders (m, >= 0; 0 when none overlaps) and its index (-1 when none)
 double deepest_overlap(const std::vector<ColliderClearance>& clearances, int* index = nullptr);
 
+// the clearance of every collider above a plane (a support's top: the points p with n . p = d,
+// n a unit normal pointing up, frame W): the smallest n . p - d over the collider's surface
+// (a capsule: its lower end minus its radius; a prism: its lowest corner), > 0 above the
+// plane, < 0 below it by that depth; p_O holds that lowest point (frame W). One entry per
+// collider, capsules first, in model order. Throws InputError for a normal that is not unit.
+std::vector<ColliderClearance> hand_plane_clearances(const HandModel& hand, const KinematicState& state,
+                                                     const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& n_W,
+                                                     double d);
+
 }  // namespace gs

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# where the object is (issue 23): pipeline.object's at / rotate_deg put the centre of the lowest
+# face of the turned object's bounding box at the given point of the person's frame; a support
+# lies under it at its lowest point, larger than it; the support filter drops hand poses below
+# the table's top and support_clearance measures the lowest collider's height above it; plan
+# --at / --rotate / --table write the placement, the support and support_clearance_mm to
+# report.json; bad values exit 2 naming the option
+set -u
+exe=$1 out=$2
+rm -rf "$out"
+mkdir -p "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+cat >"$out/place.lua" <<LUA
+local pipeline = require "graspsim.pipeline"
+local la = require "graspsim.linalg"
+local ctx = pipeline.setup{}
+local function near(a, b, what) assert(math.abs(a - b) < 1e-9, ("%s: %.12g, expected %.12g"):format(what, a, b)) end
+-- a 40 x 140 mm cylinder (axis z), laid down by a roll of 90 deg, its lowest face at (0.5, -0.2, 0.9)
+local mesh = graspsim.mesh.cylinder{ radius = 0.02, height = 0.14, segments = 48 }
+local o = assert(pipeline.object(ctx, mesh, { at = { 0.5, -0.2, 0.9 }, rotate_deg = { 90, 0, 0 }, support = true }))
+local b = mesh:bounds(o.X_WO)
+near(b.min[3], 0.9, "lowest point")
+near(0.5 * (b.min[1] + b.max[1]), 0.5, "footprint centre x")
+near(0.5 * (b.min[2] + b.max[2]), -0.2, "footprint centre y")
+near(b.max[2] - b.min[2], 0.14, "the axis along y after the roll")
+near(o.support.top, 0.9, "the support's top at the lowest point")
+assert(o.support.size[1] >= 0.6 and o.support.size[2] >= 0.4, "the support is larger than the object")
+-- a hand pose with the palm 5 cm under the table's top is dropped, one 5 cm above it kept
+local q = ctx.db:grasp("power_sphere").q
+local above = la.translation { 0.5, -0.2, 0.99 }
+local below = la.translation { 0.5, -0.2, 0.85 }
+local h_above = pipeline.support_clearance(ctx, o, q, above)
+local h_below = pipeline.support_clearance(ctx, o, q, below)
+assert(h_below < -0.001 and h_above > h_below + 0.1, ("clearances %s / %s"):format(h_above, h_below))
+local aligned = { shape = "power_sphere", alignments = {
+  { pose = la.mul(la.inverse(o.X_WO), above), q = q }, { pose = la.mul(la.inverse(o.X_WO), below), q = q } } }
+local kept = pipeline.support_filter(ctx, o, aligned)
+assert(kept.rejected_support == (h_above >= -0.001 and 1 or 2), "rejected " .. kept.rejected_support)
+-- bad values raise, naming the option
+local ok, err = pcall(pipeline.object, ctx, mesh, { at = { 1, 2 } })
+assert(not ok and tostring(err):find("at must be three finite numbers", 1, true), tostring(err))
+ok, err = pcall(pipeline.object, ctx, mesh, { support = { size = { -1, 1 } } })
+assert(not ok and tostring(err):find("support.size must be two positive numbers", 1, true), tostring(err))
+print("placement ok")
+LUA
+"$exe" run "$out/place.lua" || fail "pipeline placement"
+"$exe" plan --at 0.45,-0.25,0.9 --rotate 0,0,30 --table --hold none --no-images --k 2 --out "$out/plan" >"$out/stdout" 2>"$out/stderr"
+rc=$?
+[ "$rc" -le 1 ] || fail "plan --at --table: exit $rc: $(cat "$out/stderr")"
+cat >"$out/check.lua" <<LUA
+local f = assert(io.open("$out/plan/report.json"))
+local r = assert(graspsim.json_decode(f:read("a")))
+assert(math.abs(r.object.support.top_m - 0.9) < 1e-6, "support top " .. tostring(r.object.support.top_m))
+for _, c in ipairs(r.candidates) do
+  assert(type(c.support_clearance_mm) == "number", "candidate " .. c.rank .. " has no support_clearance_mm")
+  assert(c.status ~= "ok" or c.support_clearance_mm >= -1, "an ok candidate below the table")
+end
+LUA
+"$exe" run "$out/check.lua" || fail "report.json lacks the support"
+"$exe" plan --at 0.4,0 --out "$out/bad" >/dev/null 2>"$out/stderr"
+[ $? -eq 2 ] && grep -q -- "--at must be" "$out/stderr" || fail "--at with two numbers: $(cat "$out/stderr")"
+"$exe" plan --table-size 1,1 --out "$out/bad" >/dev/null 2>"$out/stderr"
+[ $? -eq 2 ] && grep -q -- "--table-size goes with --table" "$out/stderr" || fail "--table-size alone: $(cat "$out/stderr")"
+[ ! -e "$out/bad/report.json" ] || fail "a refused plan left a report"
+echo ok
