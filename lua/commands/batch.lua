@@ -3,9 +3,10 @@
 -- graspsim batch LIST [--out DIR] [--jobs N] [--shard I/N] [--retry-failed]
 --                     [--k K] [--count N] [--hold full|gravity|none] [--hold-top N]
 --                     [--seed N] [--no-images] [--workers N]
--- LIST is a text file with one mesh per line, `PATH [SCALE]` (SCALE: file units -> m,
--- default 1; relative paths are relative to the list file; `#` starts a comment), or a
--- directory (every .obj, .stl and .off file in it, scale 1).
+-- LIST is a text file with one mesh per line, `PATH [SCALE] [PLACEMENT]` (SCALE: file units
+-- -> m, default 1; PLACEMENT: graspsim plan's --at F,L,U, --rotate R,P,Y, --table and
+-- --table-size X,Y for that object; relative paths are relative to the list file; `#` starts a
+-- comment), or a directory (every .obj, .stl and .off file in it, scale 1).
 -- Each object runs `graspsim plan` in its own process (Ipopt here is not thread-safe), N at a
 -- time (default: the number of processors), largest mesh file first, with its report in
 -- DIR/objects/<index>_<name>/. Each plan runs its candidates in --workers processes (default:
@@ -29,6 +30,8 @@ local opt, rest = args.parse({...}, {
 }, usage)
 if #rest ~= 1 then graspsim.usage_error("expected one list file or directory\nusage: " .. usage) end
 local function fail(msg) graspsim.usage_error(msg .. "\nusage: " .. usage) end
+-- the placement options a list line may carry, with the count of numbers each takes
+local PLACEMENT = { ["--at"] = 3, ["--rotate"] = 3, ["--table"] = 0, ["--table-size"] = 2 }
 
 local jobs = opt.jobs or graspsim.process.cpu_count()
 if jobs < 1 or jobs > 256 then fail(("--jobs must be 1..256, got %d"):format(jobs)) end
@@ -62,16 +65,38 @@ else
     n = n + 1
     local text = line:gsub("#.*$", ""):match("^%s*(.-)%s*$")
     if text ~= "" then
-      local path, scale = text:match("^(%S+)%s*(%S*)$")
-      if not path then fail(("%s:%d: expected 'PATH [SCALE]', got '%s'"):format(list_path, n, line)) end
-      local s = 1.0
-      if scale ~= "" then
-        s = tonumber(scale)
+      local words = {}
+      for w in text:gmatch("%S+") do words[#words + 1] = w end
+      local path, k, s = words[1], 2, 1.0
+      if words[2] and not words[2]:match("^%-%-") then
+        s = tonumber(words[2])
         if not s or not (s > 0) or s == math.huge then
-          fail(("%s:%d: the scale '%s' is not a positive number"):format(list_path, n, scale))
+          fail(("%s:%d: the scale '%s' is not a positive number"):format(list_path, n, words[2]))
         end
+        k = 3
       end
-      objects[#objects + 1] = { path = graspsim.path_join(base, path), scale = s, line = n }
+      -- the placement, passed on to graspsim plan: --at F,L,U, --rotate R,P,Y, --table,
+      -- --table-size X,Y
+      local place = {}
+      while words[k] do
+        local flag, count = words[k], PLACEMENT[words[k]]
+        if count == nil then
+          fail(("%s:%d: '%s' is not a placement option (--at, --rotate, --table, --table-size)"):format(list_path, n, flag))
+        end
+        place[#place + 1] = flag
+        if count > 0 then
+          local v = words[k + 1]
+          local numbers = 0
+          for w in (v or ""):gmatch("[^,]+") do numbers = numbers + (tonumber(w) and 1 or 100) end
+          if numbers ~= count then
+            fail(("%s:%d: %s needs %d comma-separated numbers, got '%s'"):format(list_path, n, flag, count, tostring(v)))
+          end
+          place[#place + 1] = v
+          k = k + 1
+        end
+        k = k + 1
+      end
+      objects[#objects + 1] = { path = graspsim.path_join(base, path), scale = s, line = n, place = place }
     end
   end
   f:close()
@@ -80,7 +105,7 @@ if #objects == 0 then fail(("'%s' lists no meshes"):format(list_path)) end
 for i, o in ipairs(objects) do
   o.index = i
   o.name = o.path:match("([^/]+)$"):gsub("%.%w+$", "")
-  o.key = o.path .. "@" .. tostring(o.scale)
+  o.key = o.path .. "@" .. tostring(o.scale) .. (o.place and #o.place > 0 and (" " .. table.concat(o.place, " ")) or "")
 end
 
 local out = opt.out or "out/batch"
@@ -142,6 +167,7 @@ local function plan_argv(o, dir)
   -- get its part of them (one when the batch runs a plan per processor), unless --workers
   pass("workers", opt.workers or math.max(1, graspsim.process.cpu_count() // math.max(1, math.min(jobs, #todo))))
   if opt.no_images then argv[#argv + 1] = "--no-images" end
+  for _, w in ipairs(o.place or {}) do argv[#argv + 1] = w end
   return argv
 end
 

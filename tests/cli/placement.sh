@@ -4,7 +4,8 @@
 # lies under it at its lowest point, larger than it; the support filter drops hand poses below
 # the table's top and support_clearance measures the lowest collider's height above it; plan
 # --at / --rotate / --table write the placement, the support and support_clearance_mm to
-# report.json; bad values exit 2 naming the option
+# report.json, and a batch list line carries them to its plan; bad values exit 2 naming the
+# option
 set -u
 exe=$1 out=$2
 rm -rf "$out"
@@ -62,4 +63,25 @@ LUA
 "$exe" plan --table-size 1,1 --out "$out/bad" >/dev/null 2>"$out/stderr"
 [ $? -eq 2 ] && grep -q -- "--table-size goes with --table" "$out/stderr" || fail "--table-size alone: $(cat "$out/stderr")"
 [ ! -e "$out/bad/report.json" ] || fail "a refused plan left a report"
+# a batch list line carries the placement on to its plan
+cat >"$out/make.lua" <<LUA
+local f = assert(io.open("$out/box.obj", "w"))
+f:write("v -0.03 -0.02 0\nv 0.03 -0.02 0\nv 0.03 0.02 0\nv -0.03 0.02 0\nv -0.03 -0.02 0.1\nv 0.03 -0.02 0.1\nv 0.03 0.02 0.1\nv -0.03 0.02 0.1\n")
+f:write("f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n")
+f:close()
+LUA
+"$exe" run "$out/make.lua" || fail "could not write the box"
+printf 'box.obj 1 --at 0.45,-0.25,0.9 --table\n' >"$out/list.txt"
+"$exe" batch "$out/list.txt" --out "$out/batch" --hold none --no-images --k 1 --jobs 1 >"$out/stdout" 2>"$out/stderr"
+[ $? -le 1 ] || fail "batch with a placement: $(cat "$out/stderr")"
+report=$(ls "$out"/batch/objects/*/report.json | head -1)
+cat >"$out/check_batch.lua" <<LUA
+local f = assert(io.open("$report"))
+local r = assert(graspsim.json_decode(f:read("a")))
+assert(r.object.support ~= graspsim.json_null and math.abs(r.object.support.top_m - 0.9) < 1e-6, "no table at 0.9 m")
+LUA
+[ -n "$report" ] && "$exe" run "$out/check_batch.lua" || fail "the batch's plan has no table at 0.9 m"
+printf 'box.obj 1 --at 0.45,0.9\n' >"$out/bad.txt"
+"$exe" batch "$out/bad.txt" --out "$out/badbatch" >/dev/null 2>"$out/stderr"
+[ $? -eq 2 ] && grep -q "needs 3 comma-separated numbers" "$out/stderr" || fail "bad placement line: $(cat "$out/stderr")"
 echo ok
