@@ -586,6 +586,8 @@ void phys_check_options(const HoldOptions& o) {
   pos(o.gravity, "gravity");
   pos(o.ramp_time, "ramp_time");
   pos(o.ramp_time_step, "ramp_time_step");
+  if (!std::isfinite(o.max_start_overlap))
+    throw InputError("hold option max_start_overlap = " + format_number(o.max_start_overlap) + " must be finite");
   nonneg(o.torque_ramp_time, "torque_ramp_time");
   nonneg(o.max_force, "max_force");
   nonneg(o.max_torque, "max_torque");
@@ -1102,21 +1104,46 @@ std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Is
   return out;
 }
 
-HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_closed,
+HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q_given,
                      const TriangleMesh& object, const Eigen::Isometry3d& X_WO,
                      const std::vector<WorldContact>& contacts_given, const HoldOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   phys_check_options(options);
   const int n = model.num_joints();
-  if (q_closed.size() != n)
-    throw InputError("hold_test: closed posture has " + std::to_string(q_closed.size()) + " angles, the hand has " +
+  if (q_given.size() != n)
+    throw InputError("hold_test: closed posture has " + std::to_string(q_given.size()) + " angles, the hand has " +
                      std::to_string(n));
   HoldResult res;
+  // the grip comes from the squeeze, not from an overlap: a posture whose colliders overlap the
+  // object deeper than max_start_overlap first has its fingers opened out of it (close_hand
+  // with no finger closing), and its contacts are then the exact ones there
+  Eigen::VectorXd q_closed = q_given;
+  bool opened = false;
+  if (options.max_start_overlap >= 0.0) {
+    KinematicState st;
+    forward_kinematics(model.tree, q_given, &st);
+    const double overlap = deepest_overlap(hand_clearances(model, st, *shared_mesh_distance(object), X_WO.inverse() * X_WH));
+    if (overlap > options.max_start_overlap) {
+      World w;
+      const int h = w.add_hand(model, X_WH);
+      ObjectOptions oo;
+      oo.X_WO = X_WO;
+      const int o = w.add_object(object, oo);
+      CloseOptions co;
+      co.fingers = {false, false, false, false, false};
+      co.touch_tolerance = options.max_start_overlap;
+      q_closed = close_hand(w, h, o, q_given, co).q;
+      opened = true;
+      res.warnings.push_back("the start posture overlapped the object by " + format_number(overlap * 1000) +
+                             " mm: its fingers were opened out of the overlap first");
+    }
+  }
   res.q_closed = q_closed;
   // the squeeze presses the touching links: the given contacts, else those of the exact
   // geometry at the closed posture (touching: clearance within 1 mm)
-  const std::vector<WorldContact> contacts_closed =
-      contacts_given.empty() ? exact_contacts(model, X_WH, q_closed, object, X_WO, 0.001) : contacts_given;
+  const std::vector<WorldContact> contacts_closed = contacts_given.empty() || opened
+                                                        ? exact_contacts(model, X_WH, q_closed, object, X_WO, 0.001)
+                                                        : contacts_given;
   const MeshProperties mp = *shared_mesh_properties(object);
   if (!mp.closed && options.mass <= 0.0)
     throw InputError("object mesh '" + object.name + "' is open (" + std::to_string(mp.boundary_edges) +

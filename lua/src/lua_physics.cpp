@@ -159,7 +159,7 @@ std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
 
 #define PHYS_CLOSE_KEYS "pose", "object_pose", "posture", "fingers", "max_step_deg", "touch_tolerance"
 #define PHYS_HOLD_KEYS                                                                                        \
-  "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "balanced_squeeze", "finger_stiffness", "finger_stiffening", "finger_damping_time", "contact_slop", "settle_time", "gravity_time", \
+  "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "balanced_squeeze", "max_start_overlap", "finger_stiffness", "finger_stiffening", "finger_damping_time", "contact_slop", "settle_time", "gravity_time", \
       "ramp_time", "ramp_time_step", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
       "force_ramps", "torque_ramps", "weakest_direction", "diagonal_ramps", "decompose", "time_step", "solver_iterations",      \
       "contact_stiffness", "contact_damping", "torsional_friction", "rolling_friction", "hand_density",          \
@@ -185,6 +185,7 @@ HoldOptions phys_hold_options(lua_State* L, int arg) {
   o.hold_force = opt_number(L, arg, "hold_force", o.hold_force);
   o.preload_deg = opt_number(L, arg, "preload_deg", o.preload_deg);
   o.balanced_squeeze = opt_boolean(L, arg, "balanced_squeeze", o.balanced_squeeze);
+  o.max_start_overlap = opt_number(L, arg, "max_start_overlap", o.max_start_overlap);
   o.finger_stiffness = opt_number(L, arg, "finger_stiffness", o.finger_stiffness);
   o.finger_stiffening = opt_number(L, arg, "finger_stiffening", o.finger_stiffening);
   o.finger_damping_time = opt_number(L, arg, "finger_damping_time", o.finger_damping_time);
