@@ -9,6 +9,7 @@
 #include <graspsim/planner/mesh_cache.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_properties.h>
+#include <graspsim/planner/units.h>
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -35,7 +36,6 @@
 namespace gs {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // ---------------------------------------------------------------------------------------------
 // convex pieces

@@ -2,6 +2,7 @@
 // Blinn-Phong lighting in GLSL 1.20 with a fixed-function fallback, supersampled.
 #include <graspsim/engine/render.h>
 #include <graspsim/planner/error.h>
+#include <graspsim/planner/units.h>
 
 #include "render_tessellate.h"
 
@@ -461,7 +462,7 @@ Image render_scene(const Scene& scene, const Camera& camera, const RenderOptions
     item.closed = true;
     add_item(std::move(item));
   }
-  const double crease_rad = options.smooth_crease_angle_deg * std::numbers::pi / 180.0;
+  const double crease_rad = options.smooth_crease_angle_deg * kDeg;
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     const ScenePrimitiveMesh& m = scene.meshes[i];
     const TriangleMesh* mesh = mesh_of(m, i);

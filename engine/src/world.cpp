@@ -5,6 +5,7 @@
 #include <graspsim/planner/mesh_cache.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_properties.h>
+#include <graspsim/planner/units.h>
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
@@ -527,7 +528,7 @@ void world_set_joints(const std::vector<btMultiBody*>& mbs, const std::vector<st
     const KinematicJoint& j = tree.joints[i];
     if (!std::isfinite(q[i]) || q[i] < j.lower - 1e-9 || q[i] > j.upper + 1e-9) {
       std::ostringstream os;
-      const double deg = 180.0 / std::numbers::pi;
+      const double deg = 1.0 / kDeg;
       os << what << " joint " << label(i) << " = " << q[i] * deg << " deg is outside its limits ["
          << j.lower * deg << ", " << j.upper * deg << "] deg";
       throw InputError(os.str());

@@ -3,6 +3,7 @@
 
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/format.h>
+#include <graspsim/planner/units.h>
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +40,7 @@ Image render_world(World& world, const WorldRenderOptions& options) {
       const double head = std::min(0.3 * length, 0.006);
       const Eigen::Vector3d u = c.n_W.unitOrthogonal(), w = c.n_W.cross(u);
       for (const Eigen::Vector3d& side : {u, Eigen::Vector3d(-u), w, Eigen::Vector3d(-w)})
-        line(c.p_W, c.p_W - head * c.n_W + head * std::tan(25.0 * std::numbers::pi / 180.0) * side);
+        line(c.p_W, c.p_W - head * c.n_W + head * std::tan(25.0 * kDeg) * side);
     }
   }
   Camera camera;

@@ -5,6 +5,7 @@
 #include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/format.h>
 #include <graspsim/planner/kinematics.h>
+#include <graspsim/planner/units.h>
 
 #include <Eigen/SVD>
 #include <nanoflann.hpp>
@@ -453,7 +454,7 @@ void move_finger(const KinematicState& state, int f, HandBody* hand) {
 // than the one the shape was made for. q, body and the contact sample positions samples_p_H
 // are updated; false when a pressing finger cannot be opened far enough or nothing presses
 // from a finger
-constexpr double kOpenStep = 3.0 * std::numbers::pi / 180.0;
+constexpr double kOpenStep = 3.0 * kDeg;
 bool open_fingers(const Queries& object, const HandModel& hand, const std::array<FingerChain, kNumFingers>& chains,
                   const std::vector<std::pair<int, Vector3d>>& sample_links, const Eigen::Isometry3d& X_OH,
                   double max_penetration, double max_open, Eigen::VectorXd* q, HandBody* body,
@@ -584,7 +585,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
     GraspShape pre = grasp;
     const auto chains = finger_flexion_chains(hand);
     for (Finger f : grasp.fingers) {
-      flex_finger(hand, chains[static_cast<size_t>(f)], options.preshape_deg * std::numbers::pi / 180.0, &pre.q);
+      flex_finger(hand, chains[static_cast<size_t>(f)], options.preshape_deg * kDeg, &pre.q);
     }
     compute_grasp_shape(hand, FeatureOptions{}, &pre);
     AlignmentOptions o = options;
@@ -601,7 +602,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
   const SurfaceSample &ha = hs[static_cast<size_t>(ia)], &hb = hs[static_cast<size_t>(ib)], &hc = hs[static_cast<size_t>(ic)];
   const double lab = (hb.p - ha.p).norm(), lac = (hc.p - ha.p).norm(), lbc = (hc.p - hb.p).norm();
   const double eps = options.epsilon_d;
-  const double tol = options.normal_tolerance_deg * std::numbers::pi / 180.0;
+  const double tol = options.normal_tolerance_deg * kDeg;
   const double cos_tol = std::cos(tol);
   const bool check_normals = options.normal_tolerance_deg < 180.0;
   // the normal-to-side angles of the control frame (rigid invariants used as a pre-filter)
@@ -807,7 +808,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
             opened_body = body;
             opened_q = grasp.q;
             if (open_fingers(object, hand, chains, sample_links, X, options.max_penetration,
-                             options.max_opening_deg * std::numbers::pi / 180.0, &opened_q, &opened_body, &opened_p_H,
+                             options.max_opening_deg * kDeg, &opened_q, &opened_body, &opened_p_H,
                              &opened_state)) {
               opened = true;
               bp = &opened_body;

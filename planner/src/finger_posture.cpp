@@ -1,6 +1,7 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_posture.h>
 #include <graspsim/planner/mesh_distance.h>
+#include <graspsim/planner/units.h>
 
 #include <algorithm>
 #include <chrono>
@@ -527,7 +528,6 @@ const char* finger_posture_status_name(FingerPostureStatus s) {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 void validate(const std::vector<PostureHand>& hands, const std::vector<FingertipTarget>& targets,
               const FingerPostureOptions& o) {

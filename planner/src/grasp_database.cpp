@@ -3,6 +3,7 @@
 
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/kinematics.h>
+#include <graspsim/planner/units.h>
 
 #include <nlohmann/json.hpp>
 
@@ -23,7 +24,6 @@ namespace {
 using json = nlohmann::json;
 
 constexpr const char* kFormat = "graspsim-grasps-1";
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 

@@ -1,5 +1,6 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/hand_model.h>
+#include <graspsim/planner/units.h>
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // hand-model parsing context: the file (for messages) and the scale terms hl, hb, m (the
 // per-item term "a" is passed at each call)

@@ -1,6 +1,7 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_posture.h>
 #include <graspsim/planner/upper_body.h>
+#include <graspsim/planner/units.h>
 
 #include "model_json.h"
 
@@ -17,7 +18,6 @@ namespace gs {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // a proper rotation whose z axis is `axis` (unit)
 Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& axis) {

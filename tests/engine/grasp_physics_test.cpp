@@ -10,6 +10,7 @@
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_io.h>
 #include <graspsim/planner/mesh_primitives.h>
+#include <graspsim/planner/units.h>
 
 #include <gtest/gtest.h>
 
@@ -25,7 +26,6 @@
 namespace gs {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string shared(const std::string& name) { return std::string(GRASPSIM_SHARED_MESHES_DIR) + "/" + name; }
 

@@ -2,6 +2,7 @@
 #include <graspsim/engine/image.h>
 #include <graspsim/engine/render.h>
 #include <graspsim/planner/error.h>
+#include <graspsim/planner/units.h>
 
 #include <gtest/gtest.h>
 
@@ -147,7 +148,7 @@ TEST(RenderTest, RedSphereAtCentreBackgroundAtCorners) {
   EXPECT_NEAR(0.5 * (e[0] + e[2]), 79.5, 1.0);
   EXPECT_NEAR(0.5 * (e[1] + e[3]), 59.5, 1.0);
   // expected diameter: 2 r / (d tan(fov/2)) * h/2, with d = 1 (a slight overestimate for a sphere)
-  const double expected = 0.2 / std::tan(15.0 * std::numbers::pi / 180.0) * 60.0;
+  const double expected = 0.2 / std::tan(15.0 * kDeg) * 60.0;
   EXPECT_NEAR(h, expected, 0.06 * expected);
 }
 
@@ -330,7 +331,7 @@ TEST(RenderTest, SupersamplingAntialiasesEdges) {
   Scene scene;
   scene.background = {1.0f, 1.0f, 1.0f, 1.0f};
   ScenePrimitiveBox box;
-  box.X_WB.linear() = Eigen::AngleAxisd(20.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  box.X_WB.linear() = Eigen::AngleAxisd(20.0 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
   box.half_extents = {0.1, 0.01, 0.1};
   box.color = {0.0f, 0.0f, 0.0f, 1.0f};  // black: lighting cannot change it
   scene.boxes.push_back(box);
@@ -520,7 +521,7 @@ TEST(RenderTest, WritesFingerSample) {
   Eigen::Vector3d p(0, 0, 0);
   double angle = 0.0;
   for (int i = 0; i < 3; ++i) {
-    angle += (i == 0 ? 0.0 : 30.0) * std::numbers::pi / 180.0;
+    angle += (i == 0 ? 0.0 : 30.0) * kDeg;
     const Eigen::Vector3d q = p + lengths[i] * Eigen::Vector3d(std::cos(angle), 0, -std::sin(angle));
     scene.capsules.push_back({p, q, radii[i], skin});
     p = q;

@@ -3,6 +3,7 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_io.h>
 #include <graspsim/planner/mesh_primitives.h>
+#include <graspsim/planner/units.h>
 
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <gtest/gtest.h>
@@ -115,7 +116,6 @@ TEST(World, BulletLinkFramesMatchTheModelsForwardKinematics) {
 // acts on, and that joint's motor was never solved
 TEST(World, EveryJointFollowsItsMotor) {
   const HandModel model = load_hand_model();
-  const double deg = std::numbers::pi / 180.0;
   WorldOptions wo;
   wo.gravity_W = Eigen::Vector3d::Zero();
   for (bool chains : {true, false}) {
@@ -128,14 +128,14 @@ TEST(World, EveryJointFollowsItsMotor) {
     for (int j = 0; j < model.num_joints(); ++j) {
       const KinematicJoint& kj = model.tree.joints[static_cast<size_t>(j)];
       // 3 degrees towards the middle of the range
-      const double step = (q0[j] < 0.5 * (kj.lower + kj.upper) ? 3.0 : -3.0) * deg;
+      const double step = (q0[j] < 0.5 * (kj.lower + kj.upper) ? 3.0 : -3.0) * kDeg;
       Eigen::VectorXd target = q0;
       target[j] += step;
       world.set_hand_posture(hand, q0);
       world.set_hand_motors(hand, target, Eigen::VectorXd::Constant(model.num_joints(), 2.0));
       world.step(48);
       const Eigen::VectorXd q = world.hand_posture(hand);
-      EXPECT_NEAR(q[j], target[j], 0.3 * deg) << model.labels[static_cast<size_t>(j)] << " chains " << chains;
+      EXPECT_NEAR(q[j], target[j], 0.3 * kDeg) << model.labels[static_cast<size_t>(j)] << " chains " << chains;
     }
   }
 }

@@ -1,5 +1,6 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/hand_model.h>
+#include <graspsim/planner/units.h>
 
 #include <gtest/gtest.h>
 
@@ -13,7 +14,6 @@
 namespace gs {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Vector3d hand_tip(const HandModel& m, const Eigen::VectorXd& q, Finger f) {
   KinematicState s;
