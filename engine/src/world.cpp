@@ -6,6 +6,7 @@
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_properties.h>
 #include <graspsim/planner/units.h>
+#include <graspsim/planner/format.h>
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
@@ -223,7 +224,7 @@ struct World::ObjectBody {
 
 World::World(const WorldOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
   if (!(options.time_step > 0.0) || !std::isfinite(options.time_step))
-    throw InputError("world time_step " + std::to_string(options.time_step) + " s must be positive");
+    throw InputError("world time_step " + format_number(options.time_step) + " s must be positive");
   if (options.solver_iterations < 1)
     throw InputError("world solver_iterations " + std::to_string(options.solver_iterations) + " must be >= 1");
   if (!options.gravity_W.allFinite()) throw InputError("world gravity is not finite");
@@ -623,7 +624,7 @@ int World::add_object(const TriangleMesh& mesh, const ObjectOptions& options) {
     throw InputError("object mesh '" + mesh.name + "' is empty");
   if (!options.X_WO.matrix().allFinite()) throw InputError("object pose is not finite");
   if (options.dynamic && !(options.mass >= 0.0 && std::isfinite(options.mass)))
-    throw InputError("object mass " + std::to_string(options.mass) + " kg must be positive (or 0: from the density)");
+    throw InputError("object mass " + format_number(options.mass) + " kg must be positive (or 0: from the density)");
   auto o = std::make_unique<ObjectBody>();
   o->mesh = mesh;
   o->options = options;

@@ -4,6 +4,7 @@
 #include <graspsim/lua/lua_util.h>
 #include <graspsim/planner/hand_clearance.h>
 #include <graspsim/planner/hand_model.h>
+#include <graspsim/planner/format.h>
 
 #include <memory>
 
@@ -169,9 +170,9 @@ int m_hand_set(lua_State* L) {
       lua_pop(L, 1);
     }
     if (const int bad = m.first_limit_violation(q); bad >= 0)
-      throw ArgError(3, "joint " + m.tree.joints[bad].name + " = " + std::to_string(q[bad]) +
-                            " rad is outside [" + std::to_string(m.tree.joints[bad].lower) + ", " +
-                            std::to_string(m.tree.joints[bad].upper) + "]");
+      throw ArgError(3, "joint " + m.tree.joints[bad].name + " = " + format_number(q[bad]) +
+                            " rad is outside [" + format_number(m.tree.joints[bad].lower) + ", " +
+                            format_number(m.tree.joints[bad].upper) + "]");
     push_vector(L, q);
     return 1;
   });

@@ -485,22 +485,22 @@ bool open_fingers(const Queries& object, const HandModel& hand, const std::array
 void validate(const AlignmentOptions& o) {
   auto pos = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0.0) {
-      throw InputError(std::string("alignment option ") + name + " must be finite and > 0, got " + std::to_string(v));
+      throw InputError(std::string("alignment option ") + name + " must be finite and > 0, got " + format_number(v));
     }
   };
   pos(o.epsilon_d, "epsilon_d");
   pos(o.distance_threshold, "distance_threshold");
   if (!std::isfinite(o.normal_tolerance_deg) || o.normal_tolerance_deg < 0.0 || o.normal_tolerance_deg > 180.0) {
-    throw InputError("alignment option normal_tolerance_deg must be in [0, 180], got " + std::to_string(o.normal_tolerance_deg));
+    throw InputError("alignment option normal_tolerance_deg must be in [0, 180], got " + format_number(o.normal_tolerance_deg));
   }
   if (!std::isfinite(o.max_penetration) || o.max_penetration < 0.0) {
-    throw InputError("alignment option max_penetration must be finite and >= 0, got " + std::to_string(o.max_penetration));
+    throw InputError("alignment option max_penetration must be finite and >= 0, got " + format_number(o.max_penetration));
   }
   if (o.max_triangles <= 0) throw InputError("alignment option max_triangles must be > 0, got " + std::to_string(o.max_triangles));
   if (o.max_alignments <= 0) throw InputError("alignment option max_alignments must be > 0, got " + std::to_string(o.max_alignments));
   if (o.max_per_anchor < 0) throw InputError("alignment option max_per_anchor must be >= 0, got " + std::to_string(o.max_per_anchor));
   if (!std::isfinite(o.max_opening_deg) || o.max_opening_deg < 0.0) {
-    throw InputError("alignment option max_opening_deg must be finite and >= 0, got " + std::to_string(o.max_opening_deg));
+    throw InputError("alignment option max_opening_deg must be finite and >= 0, got " + format_number(o.max_opening_deg));
   }
   if (!std::isfinite(o.preshape_deg) || std::abs(o.preshape_deg) > 90.0) {
     throw InputError("alignment option preshape_deg must be within [-90, 90], got " + format_number(o.preshape_deg));

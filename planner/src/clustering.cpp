@@ -3,6 +3,7 @@
 
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/sampling.h>
+#include <graspsim/planner/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -142,7 +143,7 @@ ClusterResult cluster_poses(const std::vector<Eigen::Isometry3d>& poses, const C
   if (o.k < 0) throw InputError("cluster option k must be >= 0 (0 = automatic), got " + std::to_string(o.k));
   if (o.k == 0 && o.k_max < 2) throw InputError("cluster option k_max must be >= 2, got " + std::to_string(o.k_max));
   if (!std::isfinite(o.rotation_scale) || o.rotation_scale <= 0.0) {
-    throw InputError("cluster option rotation_scale must be finite and > 0 (m per rad), got " + std::to_string(o.rotation_scale));
+    throw InputError("cluster option rotation_scale must be finite and > 0 (m per rad), got " + format_number(o.rotation_scale));
   }
   if (o.max_iterations < 1) throw InputError("cluster option max_iterations must be >= 1, got " + std::to_string(o.max_iterations));
   if (o.min_group_size < 1) throw InputError("cluster option min_group_size must be >= 1, got " + std::to_string(o.min_group_size));

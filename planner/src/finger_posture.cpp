@@ -2,6 +2,7 @@
 #include <graspsim/planner/finger_posture.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/units.h>
+#include <graspsim/planner/format.h>
 
 #include <algorithm>
 #include <chrono>
@@ -558,7 +559,7 @@ void validate(const std::vector<PostureHand>& hands, const std::vector<Fingertip
       for (int i = 0; i < n; ++i)
         if (!(ph.weights[i] > 0) || !std::isfinite(ph.weights[i]))
           throw InputError(where + ": weight " + std::to_string(i + 1) + " = " +
-                           std::to_string(ph.weights[i]) + " is not positive");
+                           format_number(ph.weights[i]) + " is not positive");
     }
   }
   std::set<std::pair<int, int>> seen;
@@ -575,13 +576,13 @@ void validate(const std::vector<PostureHand>& hands, const std::vector<Fingertip
                        std::to_string(t.hand + 1));
   }
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
-    throw InputError("finger posture: tolerance " + std::to_string(o.tolerance) + " m is not positive");
+    throw InputError("finger posture: tolerance " + format_number(o.tolerance) + " m is not positive");
   if (!(o.coupling_ratio >= 0 && o.coupling_ratio <= 1.5))
-    throw InputError("finger posture: coupling ratio " + std::to_string(o.coupling_ratio) + " is outside 0..1.5");
+    throw InputError("finger posture: coupling ratio " + format_number(o.coupling_ratio) + " is outside 0..1.5");
   if (!(o.clearance >= 0) || !std::isfinite(o.clearance))
-    throw InputError("finger posture: clearance " + std::to_string(o.clearance) + " m is negative");
+    throw InputError("finger posture: clearance " + format_number(o.clearance) + " m is negative");
   if (!(o.tip_sensor_shrink > 0 && o.tip_sensor_shrink <= 1))
-    throw InputError("finger posture: tip sensor shrink " + std::to_string(o.tip_sensor_shrink) +
+    throw InputError("finger posture: tip sensor shrink " + format_number(o.tip_sensor_shrink) +
                      " is outside (0, 1]");
   if (o.max_iterations < 1) throw InputError("finger posture: max_iterations must be >= 1");
   if (!(o.max_seconds > 0)) throw InputError("finger posture: max_seconds must be positive");

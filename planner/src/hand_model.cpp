@@ -1,6 +1,7 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/hand_model.h>
 #include <graspsim/planner/units.h>
+#include <graspsim/planner/format.h>
 
 #include <nlohmann/json.hpp>
 
@@ -167,8 +168,8 @@ HandModel load_hand_model(const std::string& path, HandSide side, const HandSize
   check_size(size.length, "length", 0.10, 0.30);
   check_size(size.breadth, "breadth", 0.04, 0.15);
   if (size.length < size.breadth)
-    throw InputError("hand length " + std::to_string(size.length) + " m is shorter than its breadth " +
-                     std::to_string(size.breadth) + " m (swapped?)");
+    throw InputError("hand length " + format_number(size.length) + " m is shorter than its breadth " +
+                     format_number(size.breadth) + " m (swapped?)");
 
   const json doc = model_json::read("hand model", path);
   const HandParse ctx = hand_context(path, size.length, size.breadth);

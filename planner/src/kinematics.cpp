@@ -1,5 +1,6 @@
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/kinematics.h>
+#include <graspsim/planner/format.h>
 
 #include <cmath>
 #include <sstream>
@@ -38,8 +39,8 @@ void KinematicTree::validate() const {
     if (j.sign != 1.0 && j.sign != -1.0)
       throw InputError(where.str() + ": sign " + std::to_string(j.sign) + " is not +1 or -1");
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || j.lower > j.upper)
-      throw InputError(where.str() + ": limits [" + std::to_string(j.lower) + ", " +
-                       std::to_string(j.upper) + "] are not an interval");
+      throw InputError(where.str() + ": limits [" + format_number(j.lower) + ", " +
+                       format_number(j.upper) + "] are not an interval");
     if (!j.X_PJ.matrix().allFinite() || !std::isfinite(j.dh.a) || !std::isfinite(j.dh.alpha) ||
         !std::isfinite(j.dh.d) || !std::isfinite(j.dh.theta0))
       throw InputError(where.str() + ": non-finite geometry");

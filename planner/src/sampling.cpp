@@ -5,6 +5,7 @@
 
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_properties.h>
+#include <graspsim/planner/format.h>
 
 #include <Eigen/Geometry>
 
@@ -74,13 +75,13 @@ std::vector<SurfaceSample> sample_surface_density(const TriangleMesh& mesh, doub
                                                   int max_count) {
   if (!std::isfinite(per_m2) || per_m2 <= 0.0) {
     throw InputError("samples per square metre for mesh '" + mesh.name +
-                     "' must be finite and > 0, got " + std::to_string(per_m2));
+                     "' must be finite and > 0, got " + format_number(per_m2));
   }
   const double area = mesh_properties(mesh).area;
   const double n = std::max(static_cast<double>(min_count), std::round(area * per_m2));
   if (n > static_cast<double>(max_count)) {
-    throw InputError("mesh '" + mesh.name + "': " + std::to_string(per_m2) + " samples per m^2 on " +
-                     std::to_string(area) + " m^2 gives " + std::to_string(n) +
+    throw InputError("mesh '" + mesh.name + "': " + format_number(per_m2) + " samples per m^2 on " +
+                     format_number(area) + " m^2 gives " + format_number(n) +
                      " samples, more than the limit " + std::to_string(max_count) +
                      " (check the scale of the mesh)");
   }
