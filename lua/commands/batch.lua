@@ -13,7 +13,8 @@
 -- the processors divided by the plans running at once).
 -- As each object finishes, one JSON line is appended to DIR/results.jsonl (with --shard I/N:
 -- DIR/results-<I>-of-<N>.jsonl): {index, object, scale, status ("ok": a valid grasp |
--- "invalid": candidates, none of them valid | "no_grasp": no candidate | "failed"), exit_code,
+-- "invalid": candidates, none of them valid | "unreachable": every candidate beyond the arm |
+-- "no_grasp": no candidate | "failed"), exit_code,
 -- message, best candidate (with its validity reasons), seconds, report}. A rerun skips the objects
 -- already in the results file (--retry-failed reruns the failed ones), so an interrupted batch
 -- loses only the objects that were running. --shard I/N (0 <= I < N) takes the objects whose
@@ -192,7 +193,7 @@ local function record(o, dir, status, seconds)
   elseif status.code == 0 and type(report) == "table" then
     r.status = "ok"
   elseif status.code == 1 and type(report) == "table" then
-    r.status = #report.candidates > 0 and "invalid" or "no_grasp"
+    r.status = report.status == "unreachable" and "unreachable" or (#report.candidates > 0 and "invalid" or "no_grasp")
     r.message = report.message
   else
     r.status = "failed"
@@ -256,7 +257,7 @@ results:close()
 local wall = graspsim.clock() - t_batch
 
 -- the summary over the whole results file of this shard
-local counts = { ok = 0, invalid = 0, no_grasp = 0, failed = 0 }
+local counts = { ok = 0, invalid = 0, unreachable = 0, no_grasp = 0, failed = 0 }
 local last = {}
 for line in read_all(results_path):gmatch("[^\n]+") do
   local r = graspsim.json_decode(line)
@@ -273,7 +274,7 @@ for _, o in ipairs(objects) do
       b and type(b.gravity_held) == "number" and (b.gravity_held .. "/6") or "-", r.seconds or 0))
   end
 end
-print(("batch: %d valid, %d invalid, %d without a grasp, %d failed; this run: %d objects in %.1f s with %d processes; results: %s")
-  :format(counts.ok, counts.invalid, counts.no_grasp, counts.failed, #todo, wall, math.min(jobs, math.max(1, #todo)),
-    results_path))
+print(("batch: %d valid, %d invalid, %d out of reach, %d without a grasp, %d failed; this run: %d objects in %.1f s with %d processes; results: %s")
+  :format(counts.ok, counts.invalid, counts.unreachable, counts.no_grasp, counts.failed, #todo, wall,
+    math.min(jobs, math.max(1, #todo)), results_path))
 if failed > 0 or counts.failed > 0 then os.exit(1) end

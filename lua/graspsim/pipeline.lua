@@ -1068,7 +1068,8 @@ end
 
 -- -> plan {match, aligned = {per tried shape}, tried = {per shape: why kept or dropped},
 --          candidates (ranked), times, status, message}. status: "ok" (a valid candidate),
---          "no_alignment", "no_valid_grasp"
+--          "no_alignment", "no_valid_grasp", "unreachable" (every candidate's wrist pose beyond the arm;
+--          plan.missing_m: the nearest one's distance)
 function M.plan(ctx, object, opts)
   local o = options(opts, M.plan_defaults, "pipeline.plan")
   local say = o.progress or function() end
@@ -1352,8 +1353,25 @@ function M.plan(ctx, object, opts)
     for _, c in ipairs(plan.candidates) do
       why[#why + 1] = ("candidate %d (%s): %s"):format(c.rank, c.shape, table.concat(M.candidate_reasons(c), "; "))
     end
+    -- out of reach: every candidate's wrist pose is beyond the arm (the pool ranks reachable
+    -- poses first, so none of the shapes' poses was reachable); the distance missing is the
+    -- nearest candidate's
+    local missing
+    for _, c in ipairs(plan.candidates) do
+      if c.body and c.body.status == "unreachable" then
+        missing = math.min(missing or math.huge, c.body.position_error)
+      else
+        missing = nil
+        break
+      end
+    end
     if #plan.candidates == 0 then
       plan.message = ("%s: the alignments of %s form no group"):format(object.name, table.concat(plan.shapes, ", "))
+    elseif missing then
+      plan.status = "unreachable"
+      plan.missing_m = missing
+      plan.message = ("%s: out of reach: the nearest of the %d candidate wrist poses is %.0f mm beyond the arm"):format(
+        object.name, #plan.candidates, missing * 1000)
     else
       plan.message = ("%s: no valid grasp among %d candidates (%s)"):format(object.name, #plan.candidates, table.concat(why, "; "))
     end
@@ -1638,6 +1656,7 @@ function M.report(ctx, object, plan, opts)
   local info = object.info
   return {
     graspsim = graspsim.version, seed = ctx.seed, status = plan.status, message = plan.message or graspsim.json_null,
+    missing_reach_mm = plan.missing_m and round(plan.missing_m * 1000, 1) or graspsim.json_null,
     object = { name = object.name, path = object.path or graspsim.json_null, units = o.units or "m",
                scale = o.scale or 1, closed = info.closed, volume_m3 = info.volume, area_m2 = info.area,
                extent_m = vec_round(la.sub(info.bbox_max, info.bbox_min), 6), X_WO = object.X_WO,

@@ -37,7 +37,7 @@ if echo "$cube" | grep -q '"status":"ok"'; then
 else
   echo "$cube" | grep -qE '"status":"(invalid|no_grasp)"' || fail "the cube's status: $cube"
 fi
-grep -qE "batch: [0-9]+ valid, [0-9]+ invalid, [0-9]+ without a grasp, [0-9]+ failed" "$out/stdout" || fail "no counts: $(cat "$out/stdout")"
+grep -qE "batch: [0-9]+ valid, [0-9]+ invalid, [0-9]+ out of reach, [0-9]+ without a grasp, [0-9]+ failed" "$out/stdout" || fail "no counts: $(cat "$out/stdout")"
 [ -s "$out/b/objects/001_cube/report.json" ] || fail "no per-object report"
 
 # a rerun does nothing; --retry-failed reruns exactly the two failures

@@ -63,6 +63,19 @@ LUA
 "$exe" plan --table-size 1,1 --out "$out/bad" >/dev/null 2>"$out/stderr"
 [ $? -eq 2 ] && grep -q -- "--table-size goes with --table" "$out/stderr" || fail "--table-size alone: $(cat "$out/stderr")"
 [ ! -e "$out/bad/report.json" ] || fail "a refused plan left a report"
+# an object 1.5 m in front of the person is out of reach: exit 1, status unreachable with the
+# distance missing, in the plan's report and in a batch's result
+"$exe" plan --at 1.5,-0.2,0.9 --hold none --no-images --out "$out/far" >"$out/stdout" 2>"$out/stderr"
+[ $? -eq 1 ] || fail "plan 1.5 m away: expected exit 1"
+grep -q "out of reach: the nearest of the .* candidate wrist poses is [0-9]* mm beyond the arm" "$out/stderr" ||
+  fail "no out-of-reach message: $(cat "$out/stderr")"
+cat >"$out/check_far.lua" <<LUA
+local f = assert(io.open("$out/far/report.json"))
+local r = assert(graspsim.json_decode(f:read("a")))
+assert(r.status == "unreachable", "status " .. tostring(r.status))
+assert(type(r.missing_reach_mm) == "number" and r.missing_reach_mm > 100, "missing " .. tostring(r.missing_reach_mm))
+LUA
+"$exe" run "$out/check_far.lua" || fail "report.json of the far plan"
 # a batch list line carries the placement on to its plan
 cat >"$out/make.lua" <<LUA
 local f = assert(io.open("$out/box.obj", "w"))
@@ -71,10 +84,12 @@ f:write("f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\
 f:close()
 LUA
 "$exe" run "$out/make.lua" || fail "could not write the box"
-printf 'box.obj 1 --at 0.45,-0.25,0.9 --table\n' >"$out/list.txt"
+printf 'box.obj 1 --at 0.45,-0.25,0.9 --table\nbox.obj 1 --at 1.5,-0.2,0.9\n' >"$out/list.txt"
 "$exe" batch "$out/list.txt" --out "$out/batch" --hold none --no-images --k 1 --jobs 1 >"$out/stdout" 2>"$out/stderr"
 [ $? -le 1 ] || fail "batch with a placement: $(cat "$out/stderr")"
-report=$(ls "$out"/batch/objects/*/report.json | head -1)
+grep -q '"status":"unreachable"' "$out/batch/results.jsonl" || fail "the far box is not unreachable: $(cat "$out/batch/results.jsonl")"
+grep -q "1 out of reach" "$out/stdout" || fail "the batch summary: $(tail -1 "$out/stdout")"
+report=$(ls "$out"/batch/objects/*/report.json | sort | head -1)
 cat >"$out/check_batch.lua" <<LUA
 local f = assert(io.open("$report"))
 local r = assert(graspsim.json_decode(f:read("a")))
