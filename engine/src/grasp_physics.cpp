@@ -1177,11 +1177,12 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   KinematicState st;
   forward_kinematics(model.tree, q_closed, &st);
   Eigen::VectorXd target = q_closed, torque(n), stiffness, damping;  // stiffness empty: stiff motors
+  // m, per joint: the distance from the joint to its finger's fingertip
+  Eigen::VectorXd lever(n);
   for (int j = 0; j < n; ++j) {
-    const int f = static_cast<int>(model.joint_finger[j]);
-    const HandFingertip& tip = model.fingertips[f];
-    const double lever = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
-    torque[j] = std::max(options.min_joint_torque, options.hold_force * lever);
+    const HandFingertip& tip = model.fingertips[static_cast<int>(model.joint_finger[j])];
+    lever[j] = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
+    torque[j] = std::max(options.min_joint_torque, options.hold_force * lever[j]);
   }
   const bool muscle = options.finger_stiffness > 0.0;
   if (muscle) {
@@ -1191,11 +1192,10 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     stiffness.resize(n);
     damping.resize(n);
     for (int j = 0; j < n; ++j) {
-      const HandFingertip& tip = model.fingertips[static_cast<int>(model.joint_finger[j])];
-      const double lever = std::max(0.005, (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm());
+      const double arm = std::max(0.005, lever[j]);
       const double k_tip = options.finger_stiffness + options.finger_stiffening *
                                                           phys_finger_force(options, static_cast<int>(model.joint_finger[j]));
-      stiffness[j] = k_tip * lever * lever;
+      stiffness[j] = k_tip * arm * arm;
       damping[j] = options.finger_damping_time * stiffness[j];
     }
     // phase 1 target: the touching fingers advance until their contacts reach the depth at
@@ -1217,12 +1217,8 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     }
     target = phys_preload_targets(model, X_WH, q_closed, contacts_closed, force, options);
     // a motor presses its finger's preload with room to spare (twice it at the fingertip)
-    for (int j = 0; j < n; ++j) {
-      const int f = static_cast<int>(model.joint_finger[j]);
-      const HandFingertip& tip = model.fingertips[f];
-      const double lever = (point_position(st, tip.link, tip.p_L) - st.X_BJ[j].translation()).norm();
-      torque[j] = std::max(torque[j], 2.0 * force[static_cast<size_t>(f)] * lever);
-    }
+    for (int j = 0; j < n; ++j)
+      torque[j] = std::max(torque[j], 2.0 * force[static_cast<size_t>(model.joint_finger[j])] * lever[j]);
   }
   // settle: the targets ramped in over the first 60% of the settling time so that the fingers
   // press gently. with the muscle grip the first 30% bring the fingers onto the object, then

@@ -5,8 +5,8 @@
 #include <graspsim/planner/mesh_cache.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_properties.h>
-#include <graspsim/planner/units.h>
 #include <graspsim/planner/format.h>
+#include <graspsim/planner/units.h>
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>

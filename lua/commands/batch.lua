@@ -87,9 +87,7 @@ else
         place[#place + 1] = flag
         if count > 0 then
           local v = words[k + 1]
-          local numbers = 0
-          for w in (v or ""):gmatch("[^,]+") do numbers = numbers + (tonumber(w) and 1 or 100) end
-          if numbers ~= count then
+          if not (v and args.numbers(v, count)) then
             fail(("%s:%d: %s needs %d comma-separated numbers, got '%s'"):format(list_path, n, flag, count, tostring(v)))
           end
           place[#place + 1] = v

@@ -78,17 +78,15 @@ check(opt.radius == nil or (opt.radius > 0 and opt.radius < math.huge), ("--radi
 local near
 if opt.near then
   local factor = (pipeline.units[opt.units or "m"] or 1) * (opt.scale or 1)
-  near = {}
-  for w in opt.near:gmatch("[^,]+") do near[#near + 1] = tonumber(w) and tonumber(w) * factor end
-  check(#near == 3 and near[1] and near[2] and near[3], ("--near must be X,Y,Z (three numbers), got '%s'"):format(opt.near))
+  near = args.numbers(opt.near, 3)
+  check(near, ("--near must be X,Y,Z (three numbers), got '%s'"):format(opt.near))
+  for k = 1, 3 do near[k] = near[k] * factor end
 end
 -- three comma-separated numbers of an option (nil when not given)
 local function triple(name, value, what)
   if value == nil then return nil end
-  local t = {}
-  for w in value:gmatch("[^,]+") do t[#t + 1] = tonumber(w) end
-  check(#t == 3 and t[1] and t[2] and t[3] and math.abs(t[1]) < math.huge and math.abs(t[2]) < math.huge
-    and math.abs(t[3]) < math.huge, ("--%s must be %s (three numbers), got '%s'"):format(name, what, value))
+  local t = args.numbers(value, 3)
+  check(t, ("--%s must be %s (three numbers), got '%s'"):format(name, what, value))
   return t
 end
 local at = triple("at", opt.at, "FORWARD,LEFT,UP in metres")
@@ -96,9 +94,8 @@ local rotate = triple("rotate", opt.rotate, "ROLL,PITCH,YAW in degrees")
 local support = opt.table or nil
 if opt.table_size then
   check(opt.table, "--table-size goes with --table")
-  local t = {}
-  for w in opt.table_size:gmatch("[^,]+") do t[#t + 1] = tonumber(w) end
-  check(#t == 2 and t[1] and t[2] and t[1] > 0 and t[2] > 0 and t[1] < 100 and t[2] < 100,
+  local t = args.numbers(opt.table_size, 2)
+  check(t and t[1] > 0 and t[2] > 0 and t[1] < 100 and t[2] < 100,
     ("--table-size must be X,Y (two positive numbers, metres), got '%s'"):format(opt.table_size))
   support = { size = t }
 end

@@ -12,7 +12,8 @@
 -- Misuse (unknown option, missing or malformed value) raises graspsim.usage_error, so the
 -- program prints the message (and the usage line, when given) and exits with code 2.
 -- `--help` (or `-h`), unless the spec defines a help option, prints the usage line on
--- stdout and exits with code 0.
+-- stdout and exits with code 0. args.numbers(text, n) reads an option's comma-separated
+-- numbers ("0.45,-0.2,0.9").
 local M = {}
 
 local KINDS = { string = true, number = true, integer = true, flag = true }
@@ -79,6 +80,19 @@ function M.parse(argv, spec, usage)
     i = i + 1
   end
   return opt, positional
+end
+
+-- the n finite numbers of a comma-separated value ("0.45,-0.2,0.9"), or nil when it is not
+-- exactly n of them
+function M.numbers(text, n)
+  local t = {}
+  for w in tostring(text):gmatch("[^,]+") do
+    local v = tonumber(w)
+    if not v or v ~= v or math.abs(v) == math.huge then return nil end
+    t[#t + 1] = v
+  end
+  if #t ~= n then return nil end
+  return t
 end
 
 return M

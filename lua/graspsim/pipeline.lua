@@ -522,8 +522,10 @@ function M.refine(ctx, object, cand, targets, opts)
   local adopted = (r.status == "solved" or r.status == "infeasible") and r.max_residual <= o.accept
   if not adopted and opposed then
     -- the thumb cannot reach the opposite side: the nearest surface points for every finger
-    return M.refine(ctx, object, cand, nil, { reach = o.reach, collision = o.collision, accept = o.accept,
-      max_iterations = o.max_iterations, coupling = o.coupling, opposition = false })
+    local nearest = {}
+    for k, v in pairs(o) do nearest[k] = v end
+    nearest.opposition = false
+    return M.refine(ctx, object, cand, nil, nearest)
   end
   if adopted then cand.q = r.q end
   cand.refine = { status = r.status, targets = picked, tips = r.tips, max_residual = r.max_residual,
@@ -1430,13 +1432,12 @@ function M.hold_record(h)
              return t
            end)(),
            -- the smallest measured breakaway force (the force ramps, a ramp held to its cap
-           -- counting its cap) over the weight m g; null without force ramps
+           -- counting its cap) over the weight m g (a gravity run's load); null without both
            safety_factor = (function()
              local low, weight
              for _, d in ipairs(h.results or {}) do
                if d.kind == "gravity" then weight = d.max_value end
              end
-             weight = weight or (h.mass and h.mass * 9.81)
              for _, d in ipairs(h.results or {}) do
                if d.kind == "force" and weight and weight > 0 then
                  low = math.min(low or math.huge, d.held_value / weight)

@@ -229,12 +229,13 @@ std::vector<ColliderClearance> hand_plane_clearances(const HandModel& hand, cons
     throw InputError("hand_plane_clearances: the plane's normal must be a unit vector and its offset finite");
   std::vector<ColliderClearance> out;
   auto pose = [&](int link) { return link < 0 ? X_WH : Eigen::Isometry3d(X_WH * state.X_BL[static_cast<size_t>(link)]); };
+  // the palm prisms count as palm (finger -1), as in hand_clearances
   auto entry = [&](const std::string& name, bool capsule, int link) {
     ColliderClearance c;
     c.name = name;
     c.capsule = capsule;
     c.link = link;
-    c.finger = link < 0 ? -1 : static_cast<int>(hand.joint_finger[static_cast<size_t>(link)]);
+    c.finger = !capsule || link < 0 ? -1 : static_cast<int>(hand.joint_finger[static_cast<size_t>(link)]);
     return c;
   };
   for (const HandCapsule& cap : hand.capsules) {
@@ -253,7 +254,6 @@ std::vector<ColliderClearance> hand_plane_clearances(const HandModel& hand, cons
   for (const HandConvex& cv : hand.convexes) {
     const Eigen::Isometry3d X = pose(cv.link);
     ColliderClearance c = entry(cv.name, false, cv.link);
-    c.finger = -1;  // the palm prisms count as palm (as in hand_clearances)
     for (const Eigen::Vector3d& p_L : cv.points_L) {
       const Eigen::Vector3d p = X * p_L;
       const double h = n_W.dot(p) - d;
