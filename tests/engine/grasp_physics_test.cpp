@@ -96,7 +96,7 @@ TEST(GraspPhysics, PinchClosesOnTheBoxWithoutPassingThrough) {
 }
 
 // REFERENCE.md s6: a two-pad pinch of a light box. thumb and index squeeze the 13 g box (soft
-// skin, position preload, the default 2 mm of rolling resistance): the pinch settles in place,
+// skin, position preload with the balanced squeeze, the default 2 mm of rolling resistance): the pinch settles in place,
 // keeps a grip and holds gravity in at least five of the six directions; without the squeeze
 // the same closed hand is a loose cage and holds less
 TEST(GraspPhysics, PinchOfALightBoxHoldsWithTheSqueeze) {
@@ -108,6 +108,11 @@ TEST(GraspPhysics, PinchOfALightBoxHoldsWithTheSqueeze) {
                          << h.settle_speed << " m/s " << h.settle_angular_speed_deg << " deg/s, grip " << h.grip_force << " N";
   EXPECT_LT(h.settle_translation, 0.002);  // m: the squeeze does not throw the box out
   EXPECT_GT(h.grip_force, 1.0);            // N: the fingers squeeze
+  // the preload's forces are the balanced squeeze of the closed contacts (balanced_squeeze),
+  // within the two fingers' 2 N each
+  EXPECT_EQ(h.squeeze_status, "ok");
+  EXPECT_GT(h.squeeze_force, 0.5);
+  EXPECT_LE(h.squeeze_force, 2.0 * pads.squeeze_force + 1e-9);
   int held = 0;
   for (const DisturbanceResult& d : h.results)
     if (d.kind == DisturbanceKind::kGravity && d.held) ++held;

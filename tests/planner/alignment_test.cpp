@@ -198,6 +198,39 @@ TEST(Alignment, PressingFingersOpenOnALargerObject) {
   EXPECT_GT(r2.result.triangles, r.result.triangles);  // it searches longer for its 60
 }
 
+// preshaping (AlignmentOptions::preshape_deg): the large-diameter wrap, made for a ~90 mm
+// cylinder, fits a 70 mm one only with its fingers closed further (measured 2026-12-22: 0
+// alignments as it is, 182 closed by 10 deg); the preshaped alignments carry the flexed
+// posture (every moved joint a flexion joint of one of the shape's fingers, moved towards
+// flexion, within its limits); |preshape_deg| > 90 is refused
+TEST(Alignment, APreshapedShapeFitsASmallerCylinder) {
+  const TriangleMesh cyl = make_cylinder(0.035, 0.15, 48, "cylinder70");
+  AlignmentOptions o;
+  o.max_alignments = 40;
+  const AlignRun as_is = align_on(cyl, "large_diameter", 1, o);
+  AlignmentOptions pre = o;
+  pre.preshape_deg = 10.0;
+  const AlignRun closed = align_on(cyl, "large_diameter", 1, pre);
+  EXPECT_EQ(as_is.result.alignments.size(), 0u);
+  ASSERT_GE(closed.result.alignments.size(), 10u);
+  const GraspShape& g = db().grasps[static_cast<size_t>(db().find("large_diameter"))];
+  for (const Alignment& a : closed.result.alignments) {
+    int moved = 0;
+    for (int j = 0; j < hand().num_joints(); ++j) {
+      EXPECT_GE(a.q[j], g.q[j] - 1e-15);
+      EXPECT_LE(a.q[j], hand().tree.joints[static_cast<size_t>(j)].upper + 1e-15);
+      if (a.q[j] > g.q[j]) {
+        ++moved;
+        EXPECT_NE(hand().labels[static_cast<size_t>(j)].find("flexion"), std::string::npos);
+      }
+    }
+    EXPECT_GT(moved, 4);
+  }
+  AlignmentOptions bad = o;
+  bad.preshape_deg = 95.0;
+  EXPECT_THROW(align_on(cyl, "large_diameter", 1, bad), InputError);
+}
+
 // the distance grid behind the alignment's fast tests: its bounds must contain the exact
 // distance everywhere (on a closed scan with pinch pairs and on an open mesh), and be tight
 // enough to decide most tests
