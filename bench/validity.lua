@@ -31,8 +31,9 @@ local meshes = graspsim.path_join(graspsim.data_dir, "..", "shared", "meshes")
 local SHARED = {
   { "bullet_mug", 1, { "large_diameter", "medium_wrap", "thumb_4_finger", "thumb_3_finger", "precision_disk" },
     "82 x 122 x 100 mm mug: the body wrapped (large diameter) or pinched at its rim", holdout = false },
-  { "bullet_cup", 0.5, { "medium_wrap", "large_diameter", "thumb_4_finger", "thumb_3_finger", "precision_disk" },
-    "45 mm cup, 69 mm tall: a medium wrap round the body or a pinch at the rim" },
+  { "bullet_cup", 0.5, { "medium_wrap", "large_diameter", "small_diameter", "thumb_4_finger", "thumb_3_finger",
+    "precision_disk" }, "45 mm cup, 69 mm tall: a medium or small wrap round the body (between the two, as the "
+      .. "50 mm can), or a pinch at the rim" },
   { "bullet_teddy", 0.0025, { "power_sphere", "large_diameter", "medium_wrap", "thumb_4_finger", "thumb_3_finger",
     "precision_sphere" }, "85 x 105 x 70 mm soft toy: held round the body or pinched" },
   { "bullet_banana", 1, { "medium_wrap", "small_diameter", "adducted_thumb", "thumb_4_finger", "thumb_3_finger" },
@@ -42,7 +43,9 @@ local SHARED = {
   { "bullet_bunny_lowres", 0.05, { "power_sphere", "medium_wrap", "large_diameter", "thumb_4_finger", "thumb_3_finger",
     "precision_sphere" }, "47 x 72 x 98 mm figurine: round power or precision grasps", holdout = true },
   { "bullet_torus", 0.04, { "small_diameter", "adducted_thumb", "light_tool", "medium_wrap", "thumb_index",
-    "thumb_2_finger", "thumb_3_finger" }, "100 mm ring with a 20 mm tube: the tube wrapped like a bar, or pinched" },
+    "thumb_2_finger", "thumb_3_finger", "precision_disk" },
+    "100 mm ring with a 20 mm tube: the tube wrapped like a bar or pinched, or the ring taken from above by "
+      .. "its rim at the fingertips (a precision disk, as a lid or a doughnut)" },
   { "bullet_bread", 0.08, { "large_diameter", "medium_wrap", "thumb_4_finger", "thumb_3_finger" },
     "100 x 54 x 192 mm loaf: a large wrap across it or a pinch", holdout = true },
   { "bullet_paper_roll", 0.07, { "large_diameter", "power_disk", "power_sphere", "thumb_4_finger", "precision_disk" },

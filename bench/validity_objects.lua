@@ -488,10 +488,12 @@ local objects = {
     name = "ring_60mm", kind_of_object = "torus",
     make = function() return M.torus(25 * MM, 5 * MM) end,
     extent_mm = { 60, 60, 10 }, volume_m3 = 2 * pi * pi * 25 * MM * (5 * MM) ^ 2,
-    labels = { "thumb_index", "thumb_2_finger", "precision_disk", "platform" },
+    labels = { "thumb_index", "thumb_2_finger", "precision_disk", "thumb_3_finger", "thumb_4_finger",
+      "platform" },
     reason = "Its 10 mm tube is pinched with the thumb and one or two fingers (Cutkosky 1989 "
-      .. "precision), the 60 mm ring taken from above at the fingertips like a precision disk, "
-      .. "or carried with a finger hooked through it (the non-prehensile hook).",
+      .. "precision); the 60 mm ring is taken from above by its rim like the 70 mm jar lid, at "
+      .. "the fingertips (precision disk) or with the thumb against three or four fingers; or "
+      .. "carried with a finger hooked through it (the non-prehensile hook).",
   },
   {
     name = "drawer_knob", kind_of_object = "knob", holdout = true,

@@ -5,7 +5,7 @@
 -- Run: graspsim run worlds/upper_body_filter.lua [--out DIR]
 -- Asserts: among the grouped power-sphere poses on a ball in front of the right shoulder some
 -- are comfortable and some awkward or unreachable; the planner's candidates come comfortable
--- first (within a human prior); with reject_uncomfortable no awkward pose is kept as usable. Renders the best and the
+-- first (within a human prior and kind); with reject_uncomfortable no awkward pose is kept as usable. Renders the best and the
 -- worst posture side by side.
 local args = require "graspsim.args"
 local pipeline = require "graspsim.pipeline"
@@ -31,15 +31,17 @@ print(("%d comfortable, %d awkward or unreachable"):format(#good, #bad))
 assert(#good >= 1, "no comfortable pose among " .. #clusters.groups)
 assert(#bad >= 1, "no awkward pose among " .. #clusters.groups .. ": nothing for the filter to do")
 
--- the planner puts comfortable candidates before awkward ones of the same human prior (the
--- prior of the hand shape at the object's size ranks first: issue 18)
+-- the planner puts comfortable candidates before awkward ones of the same human prior and kind
+-- (the prior of the hand shape at the object's size ranks first, then power before precision:
+-- issue 18)
 local plan = pipeline.plan(ctx, ball, { k = 4, hold = "none", refine = false })
 assert(plan.status == "ok", tostring(plan.message))
 assert(plan.candidates[1].status == "ok", "the best candidate is " .. plan.candidates[1].status)
 local seen_awkward = {}
 for _, c in ipairs(plan.candidates) do
-  if c.status == "awkward" then seen_awkward[c.prior] = true end
-  assert(not (seen_awkward[c.prior] and c.status == "ok"), "a comfortable candidate is ranked below an awkward one")
+  local key = c.kind .. " " .. c.prior
+  if c.status == "awkward" then seen_awkward[key] = true end
+  assert(not (seen_awkward[key] and c.status == "ok"), "a comfortable candidate is ranked below an awkward one")
 end
 -- and with reject_uncomfortable, awkward ones are rejected
 local strict = pipeline.plan(ctx, ball, { k = 4, hold = "none", refine = false, reject_uncomfortable = true })

@@ -1,7 +1,7 @@
 -- summary: plan grasps on an object end to end and write report.json, report.html and PNGs
 --
 -- graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K]
---               [--count N] [--shapes N] [--kinds power,precision] [--no-refine]
+--               [--count N] [--shapes N] [--kinds power,precision] [--refine]
 --               [--hold full|gravity|none] [--hold-top N] [--side right|left] [--preset NAME]
 --               [--stature M] [--density KG_M3] [--mass KG] [--friction MU] [--size PX]
 --               [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N]
@@ -39,13 +39,13 @@ local args = require "graspsim.args"
 local pipeline = require "graspsim.pipeline"
 
 local usage = "graspsim plan [MESH] [--out DIR] [--units m|cm|mm|in] [--scale S] [--seed N] [--k K] " ..
-  "[--count N] [--shapes N] [--kinds LIST] [--no-refine] [--hold full|gravity|none] [--hold-top N] " ..
+  "[--count N] [--shapes N] [--kinds LIST] [--refine] [--hold full|gravity|none] [--hold-top N] " ..
   "[--side right|left] [--preset NAME] [--stature M] [--density KG_M3] [--mass KG] [--friction MU] " ..
   "[--size PX] [--no-images] [--quiet] [--body FILE] [--db FILE] [--workers N] [--near X,Y,Z --radius R] [--grip N] [--torsional-friction M] " ..
   "[--at FORWARD,LEFT,UP] [--rotate ROLL,PITCH,YAW] [--table] [--table-size X,Y]"
 local opt, rest = args.parse({...}, {
   out = "string", units = "string", scale = "number", seed = "integer", k = "integer",
-  count = "integer", shapes = "integer", kinds = "string", no_refine = "flag", hold = "string",
+  count = "integer", shapes = "integer", kinds = "string", refine = "flag", hold = "string",
   hold_top = "integer", side = "string", preset = "string", stature = "number", density = "number",
   mass = "number", friction = "number", size = "integer", no_images = "flag", quiet = "flag",
   body = "string", db = "string", workers = "integer", near = "string", radius = "number", grip = "number", torsional_friction = "number",
@@ -151,7 +151,7 @@ if not opt.no_images then
   assert(graspsim.mkdir_p(pictures.dir))
 end
 local ok_plan, plan = pcall(pipeline.plan, ctx, object, {
-  count = opt.count, k = opt.k, shapes = opt.shapes, kinds = kinds, refine = not opt.no_refine,
+  count = opt.count, k = opt.k, shapes = opt.shapes, kinds = kinds, refine = opt.refine or nil,
   hold = opt.hold, hold_top = opt.hold_top, progress = progress, workers = opt.workers, pictures = pictures,
   grip = opt.grip, near = near or nil, radius = opt.radius and opt.radius * (pipeline.units[opt.units or "m"] or 1) * (opt.scale or 1) or nil,
 })

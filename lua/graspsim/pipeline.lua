@@ -195,6 +195,12 @@ end
 -- -> {form, size (m), extents = {e1, e2, e3}}
 function M.object_form(info)
   local e = la.sub(info.bbox_max, info.bbox_min)
+  return M.form_of_extents(e)
+end
+
+-- the form of a box of extents e (any order; M.object_form)
+function M.form_of_extents(e)
+  e = { e[1], e[2], e[3] }
   table.sort(e)
   local form, size
   if e[1] < 0.008 and e[1] < 0.25 * e[2] then
@@ -210,13 +216,15 @@ function M.object_form(info)
 end
 
 -- the human prior of hand shape `shape` for the object, in [0, 1]: the product of a size score
--- (1 when the grasped size is in the shape's range of the database's "for", 0.5 up to 30%
--- outside it, else 0) and a form score (1 when the object's form, M.object_form, is one the
--- shape is for, else 0.5: the form is the whole object's, a tool's handle is not its head).
--- size: the grasped size (m; default the object's). -> score, note
-function M.prior(ctx, object, shape, size)
+-- (1 when the grasped size is in the shape's range of the database's "for", falling linearly
+-- with the relative distance outside it to 0.5 at 30% and 0 at 60%) and a form score (1 when
+-- the object's form, M.object_form, is one the shape is for, else 0.5: the form is the whole
+-- object's, a tool's handle is not its head). size: the grasped size (m; default the form's);
+-- form: a form of M.form_of_extents (default the object's). -> score, note
+function M.prior(ctx, object, shape, size, form)
   local g = ctx.db:grasp(shape)
-  local f = { form = object.form.form, size = size or object.form.size }
+  form = form or object.form
+  local f = { form = form.form, size = size or form.size }
   local form_ok = #g.object.forms == 0
   for _, x in ipairs(g.object.forms) do form_ok = form_ok or x == f.form end
   local notes = {}
@@ -225,11 +233,26 @@ function M.prior(ctx, object, shape, size)
   local size_score = 1
   if f.size < lo or f.size > hi then
     local off = f.size < lo and (lo - f.size) / lo or (f.size - hi) / hi
-    size_score = off <= 0.3 and 0.5 or 0
+    size_score = math.max(0, 1 - off / 0.6)
     notes[#notes + 1] = ("for %.0f-%.0f mm, this is %.0f mm"):format(lo * 1000, hi * 1000, f.size * 1000)
   end
   if #notes == 0 then notes[1] = ("fits (%s, %.0f mm)"):format(f.form, f.size * 1000) end
   return size_score * (form_ok and 1 or 0.5), table.concat(notes, "; ")
+end
+
+-- the form (M.form_of_extents) of the object's samples within radius (m) of near (object
+-- frame): the part of the object a region names (a drill's handle, not its head), or nil when
+-- fewer than 10 samples lie there
+function M.region_form(object, near, radius)
+  local lo, hi, n = { math.huge, math.huge, math.huge }, { -math.huge, -math.huge, -math.huge }, 0
+  for _, smp in ipairs(object.sampled:samples()) do
+    if la.distance(smp.p, near) <= radius then
+      n = n + 1
+      for i = 1, 3 do lo[i], hi[i] = math.min(lo[i], smp.p[i]), math.max(hi[i], smp.p[i]) end
+    end
+  end
+  if n < 10 then return nil end
+  return M.form_of_extents(la.sub(hi, lo))
 end
 
 -- ---------------------------------------------------------------------------------------------
@@ -256,6 +279,7 @@ end
 
 M.align_defaults = {
   epsilon_d = 0.006, distance_threshold = 0.008, max_alignments = 500,
+  finger_distance_threshold = 0,  -- m, the fingers' samples (graspsim.grasp.align); 0: the same
   -- the preshapes tried in this order (deg of the fingers' closing parameter, > 0 closes;
   -- graspsim.grasp.align's preshape_deg) until one gives min_alignments: each database shape
   -- is one posture made for one size, and fits a cylinder of about that diameter only
@@ -263,7 +287,15 @@ M.align_defaults = {
   -- by 10 deg, medium_wrap 55 mm as it is and 30-90 mm preshaped). The one with the most
   -- alignments is kept when none reaches min_alignments
   preshapes = { 0, 10, -10, 20, -20 },
+  -- and then these, for an object larger than the shape is for (its database "for"; the
+  -- 150 mm soccer ball fits the power and precision spheres, made for 50-100 and 40-80 mm,
+  -- only opened by 30 deg)
+  large_preshapes = { -30 },
   min_alignments = 10,
+  -- the grasped size (m; false: the object's, M.object_form): larger than the shape is for, its
+  -- fingers are not closed further (> 0), smaller, not opened (< 0); and more than 60% outside
+  -- (prior 0, M.prior) it is tried as it is only (a preshape of 20 deg spans about 30% of size)
+  size = false,
 }
 
 -- -> {shape, alignments = {...} (object frame), triangles, rejected_distance,
@@ -274,9 +306,24 @@ function M.align(ctx, object, shape, opts)
   local t0 = clock()
   local best
   local tried = 0
-  for _, d in ipairs(o.preshapes) do
+  local size = o.size or (object.form and object.form.size)
+  local g = ctx.db:grasp(shape).object
+  local larger, smaller = size and size > g.size_max, size and size < g.size_min
+  local preshapes = {}
+  if size and M.prior(ctx, object, shape, size) == 0 then
+    preshapes[1] = 0
+  else
+    for _, d in ipairs(o.preshapes) do
+      if not ((larger and d > 0) or (smaller and d < 0)) then preshapes[#preshapes + 1] = d end
+    end
+    if larger then
+      for _, d in ipairs(o.large_preshapes) do preshapes[#preshapes + 1] = d end
+    end
+  end
+  for _, d in ipairs(preshapes) do
     local r = graspsim.grasp.align(ctx.db, object.sampled, shape, { epsilon_d = o.epsilon_d,
-      distance_threshold = o.distance_threshold, max_alignments = o.max_alignments, preshape_deg = d })
+      distance_threshold = o.distance_threshold, finger_distance_threshold = o.finger_distance_threshold,
+      max_alignments = o.max_alignments, preshape_deg = d })
     tried = tried + 1
     r.preshape_deg = d
     if not best or #r.alignments > #best.alignments then best = r end
@@ -662,30 +709,44 @@ end
 -- 1985: men 121.0 lb, women 70.4 lb; REFERENCE.md s8), by the hand preset's sex
 M.max_grip = { male = 538.0, female = 313.0 }
 
+-- the maximum grip (N) of the person of ctx
+function M.person_max_grip(ctx) return M.max_grip[ctx.preset:match("^female") and "female" or "male"] end
+
 M.hold_defaults = {
   tests = "gravity",   -- "full" (6 gravity + 12 ramps + weakest), "gravity" (6 directions), "none"
   -- the grip: the total normal force (N) the fingers' flexion muscles press with, on top of the
   -- motors holding the closed posture; the thumb presses with half of it, the touching fingers
   -- share the other half, each as a position preload into the compliant skin (docs/physics.md,
-  -- the squeeze). false: grip_fraction of the person's maximum grip (M.max_grip): 0.06 is
-  -- 32 N for a man, 19 N for a woman, a light holding grip (people hold light objects well
-  -- below 30% of their maximum, REFERENCE.md s8); on bench/validity.lua it held the most
-  -- grasps of 0, 16 and 32 N (docs/validity.md)
+  -- the squeeze). A number: that grip only. false: the person's grip, which starts light and
+  -- grows until the object holds, as a person's does when an object starts to slip (Johansson &
+  -- Westling 1984): grip_fraction of the person's maximum grip (M.max_grip) to begin with
+  -- (0.06 is 32 N for a man, 19 N for a woman), doubled while a gravity direction drops and the
+  -- doubling holds more directions than the grip before, up to max_grip_fraction (people hold
+  -- objects well below 30% of their maximum, REFERENCE.md s8)
   grip = false,
   grip_fraction = 0.06,
-  -- precision grasps squeeze lighter (the fingertips press the object, not the palm): 1.5%,
-  -- 8 N for a man; on bench/validity.lua 15 of 32 objects valid, 13 with 3%, 14 with 6%
-  -- (squeezed pinches are thrown out, docs/physics.md)
+  -- precision grasps begin lighter (the fingertips press the object, not the palm): 1.5%,
+  -- 8 N for a man (squeezed pinches are thrown out, docs/physics.md)
   precision_grip_fraction = 0.015,
+  max_grip_fraction = 0.3,
 }
 
--- the grip (N) of the hold test for the person of ctx and a grasp of `kind` (opts:
--- M.hold_defaults)
-function M.grip(ctx, kind, opts)
-  local o = options(opts, M.hold_defaults, "pipeline.grip")
-  if o.grip then return o.grip end
-  local fraction = kind == "precision" and o.precision_grip_fraction or o.grip_fraction
-  return fraction * M.max_grip[ctx.preset:match("^female") and "female" or "male"]
+-- the grips (N) the hold test tries, lightest first, for the person of ctx and a grasp of
+-- `kind` (opts: M.hold_defaults): the given grip alone, or the person's starting grip doubled up
+-- to max_grip_fraction of the maximum (the cap itself the last)
+function M.grips(ctx, kind, opts)
+  local o = options(opts, M.hold_defaults, "pipeline.grips")
+  if o.grip then return { o.grip } end
+  local max = M.person_max_grip(ctx)
+  local g = (kind == "precision" and o.precision_grip_fraction or o.grip_fraction) * max
+  local cap = o.max_grip_fraction * max
+  local out = {}
+  while g < cap * (1 - 1e-9) do
+    out[#out + 1] = g
+    g = 2 * g
+  end
+  out[#out + 1] = math.max(cap, out[1] or cap)
+  return out
 end
 
 local function hold_summary(h, seconds)
@@ -714,9 +775,11 @@ function M.hold(ctx, object, cand, opts)
       error(("pipeline.hold: tests must be full, gravity or none, got '%s'"):format(tostring(o.tests)), 2)
     end
     local full = o.tests == "full"
-    local grip = M.grip(ctx, cand.kind, o)
-    if type(grip) ~= "number" or grip < 0 or grip ~= grip then
-      error(("pipeline.hold: grip must be a number >= 0 (N), got %s"):format(tostring(grip)), 2)
+    local grips = M.grips(ctx, cand.kind, o)
+    for _, g in ipairs(grips) do
+      if type(g) ~= "number" or g < 0 or g ~= g then
+        error(("pipeline.hold: grip must be a number >= 0 (N), got %s"):format(tostring(g)), 2)
+      end
     end
     -- the thumb opposes the fingers: it presses with half the grip, the touching fingers share
     -- the other half (without the thumb, the fingers share it all)
@@ -725,14 +788,30 @@ function M.hold(ctx, object, cand, opts)
     for _, f in ipairs { "index", "middle", "ring", "little" } do
       if touch[f] then fingers = fingers + 1 end
     end
-    local thumb = touch.thumb and 0.5 * grip or 0
-    local h = graspsim.physics.hold(ctx.hand, object.mesh, cand.q, {
-      pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction, hand_friction = 1.0,
-      torsional_friction = object.torsional_friction,
-      squeeze_force = (grip - thumb) / math.max(fingers, 1), thumb_squeeze_force = thumb,
-      gravity_tests = true, force_ramps = full, torque_ramps = full, weakest_direction = full })
+    local function run(grip, all)
+      local thumb = touch.thumb and 0.5 * grip or 0
+      return graspsim.physics.hold(ctx.hand, object.mesh, cand.q, {
+        pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction, hand_friction = 1.0,
+        torsional_friction = object.torsional_friction,
+        squeeze_force = (grip - thumb) / math.max(fingers, 1), thumb_squeeze_force = thumb,
+        gravity_tests = true, force_ramps = all, torque_ramps = all, weakest_direction = all })
+    end
+    -- the lightest grip that holds every gravity direction (the last tried when none does);
+    -- a full test runs its ramps at that grip
+    local h, grip
+    local tried = {}
+    for i, g in ipairs(grips) do
+      grip = g
+      h = run(g, full and #grips == 1)
+      tried[#tried + 1] = { grip = g, gravity_held = h.gravity_held }
+      -- a grip that holds no more directions than the one before: squeezing harder does not help
+      if h.holds_gravity_all or (i > 1 and h.gravity_held <= tried[i - 1].gravity_held) then break end
+    end
+    if full and #grips > 1 then h = run(grip, true) end
     cand.hold = hold_summary(h, clock() - t0)
     cand.hold.grip_effort = grip
+    cand.hold.grips_tried = tried
+    cand.hold.grip_fraction = grip / M.person_max_grip(ctx)
     cand.hold.torsional_friction = object.torsional_friction
   end
   cand.times.hold = cand.hold.seconds
@@ -762,6 +841,63 @@ function M.clear_overlap(ctx, object, cand, rounds)
   end
   cand.overlap_rounds = taken
   return taken
+end
+
+-- centring a precision grasp: fingertips that close on one side of a small object (a pen
+-- pinched off its axis, a ball taken above its equator) touch it, but their forces do not
+-- balance, so the pinch is not force closure and would squeeze the object out. On a sphere or
+-- a cylinder of radius r whose contacts all lean by an angle t from the balanced ones, the mean
+-- inward normal is sin t towards the hand and the hand is r sin t too far: the hand moves by r
+-- x (the mean of the thumb's and the fingers' mean inward normals), r half the grip aperture,
+-- and closes again from its open posture; at most `rounds` times, each kept only when it
+-- brings the wrench hull's signed distance (M.quality's epsilon, negative outside force
+-- closure) up. -> the rounds kept
+M.centre_defaults = { rounds = 3, max_move = 0.01 }
+
+function M.centre(ctx, object, cand, q_open, opts)
+  local o = options(opts, M.centre_defaults, "pipeline.centre")
+  local function eps(c)
+    local list = {}
+    for _, k in ipairs(c.closed.contacts) do
+      if la.norm(k.n) > 1e-9 then list[#list + 1] = { p = k.p, n = k.n } end
+    end
+    if #list == 0 then return -math.huge end
+    local r = graspsim.quality.grasp(list, { object = object.mesh, mu = object.friction,
+      torsional = object.torsional_friction, edges = M.quality_defaults.edges })
+    return r.status == "ok" and r.signed_distance or -math.huge
+  end
+  local kept = 0
+  local best = eps(cand)
+  for _ = 1, o.rounds do
+    local thumb_p, thumb_n, finger_p, finger_n, nt, nf = { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 }, 0, 0
+    for _, k in ipairs(cand.closed.contacts) do
+      if la.norm(k.n) > 1e-9 and k.link_name ~= "palm" then
+        if k.link_name:find("thumb", 1, true) then
+          thumb_p, thumb_n, nt = la.add(thumb_p, k.p), la.add(thumb_n, k.n), nt + 1
+        else
+          finger_p, finger_n, nf = la.add(finger_p, k.p), la.add(finger_n, k.n), nf + 1
+        end
+      end
+    end
+    if nt == 0 or nf == 0 then break end
+    local r = 0.5 * la.distance(la.scale(thumb_p, 1 / nt), la.scale(finger_p, 1 / nf))
+    local mean_n = la.scale(la.add(la.scale(thumb_n, 1 / nt), la.scale(finger_n, 1 / nf)), 0.5)
+    local move = la.scale(mean_n, r)
+    if la.norm(move) > o.max_move then move = la.scale(move, o.max_move / la.norm(move)) end
+    if la.norm(move) < 1e-4 then break end
+    local trial = { X_OH = la.mul(la.translation(move), cand.X_OH), q = q_open, reasons = {}, times = {},
+                    shape = cand.shape }
+    trial.X_WH = la.mul(object.X_WO, trial.X_OH)
+    M.close(ctx, object, trial)
+    M.clear_overlap(ctx, object, trial)
+    local e = eps(trial)
+    if e <= best then break end
+    best, kept = e, kept + 1
+    cand.X_OH, cand.X_WH, cand.q, cand.closed = trial.X_OH, trial.X_WH, trial.q, trial.closed
+    cand.overlap_rounds = trial.overlap_rounds
+  end
+  cand.centre_rounds = kept
+  return kept
 end
 
 -- ---------------------------------------------------------------------------------------------
@@ -998,13 +1134,22 @@ M.plan_defaults = {
   pool = 3,               -- each shape's alignments are grouped into pool x per_shape groups;
                           -- the upper body is solved for every group's pose and the per_shape
                           -- best kept (the thesis's upper-body filter, Fig. 4.7 right)
-  refine = true,          -- fingertip refinement with system-picked targets
+  -- the fingertip refinement with system-picked targets before the closing (M.refine); off:
+  -- on bench/validity.lua the closing and the centring alone give the same valid grasps (29
+  -- of 32 either way, 2026-12-22) in 0.4 s less
+  refine = false,
   hold = "gravity",       -- hold test: "full", "gravity" or "none"
   hold_top = 4,           -- hold-test at most this many valid candidates, best first, until one holds
   progress = false,       -- a function(message) called as stages start (e.g. to stderr)
   epsilon_d = 0.006, distance_threshold = 0.008,
   relax_threshold = 1.25, -- the second pass's factor on distance_threshold (false: no second pass)
+  relax_finger_threshold = 2, -- and on it for the fingers' samples (the closing puts them on)
   objective = "discomfort", reject_uncomfortable = false,
+  -- the plan's task is holding the object (the hold test turns it in every direction), which
+  -- Cutkosky (1989) gives to power grasps (security and stability; precision grasps are for
+  -- dexterity): a valid power candidate whose prior is at least 0.5 ranks before precision
+  -- ones. false: by the prior alone
+  prefer_power = true,
   reach_min_cos = 0.0,    -- the reach prior (M.reach_filter); false: off
   -- a region of the object (its mesh frame): only hand poses whose contact samples' centroid
   -- lies within radius (m) of near = {x, y, z} are kept (false: the whole object)
@@ -1030,11 +1175,12 @@ local function candidate_status(c)
 end
 M.candidate_status = candidate_status
 
--- candidates first: valid ones (held in physics first), then by the human prior of their hand
--- shape (issue 18: valid before invalid, then the shape whose intended object size and kind
--- fit the object, then comfort and epsilon), comfortable before awkward (the thesis's
+-- candidates first: valid ones (held in physics first), then (prefer_power) power grasps of a
+-- prior of at least 0.5, then by the human prior of their hand shape (issue 18: valid before
+-- invalid, then the shape whose intended object size and kind fit the object, power before
+-- precision within a band of 0.25 of it, then comfort and epsilon), comfortable before awkward (the thesis's
 -- upper-body filter, Fig. 4.7 right), the hold result, epsilon and discomfort
-local function rank_candidates(list)
+local function rank_candidates(list, prefer_power)
   local function key(c)
     local valid = (#c.reasons == 0 and c.validity and c.validity.valid) and 1 or 0
     local verified = (valid == 1 and c.validity.hold_tested) and 1 or 0  -- held in physics
@@ -1043,7 +1189,13 @@ local function rank_candidates(list)
     local gravity = c.hold and c.hold.gravity_held or 0
     local eps = c.quality and c.quality.epsilon or 0
     local discomfort = c.body and c.body.comfort and c.body.comfort.discomfort or math.huge
-    return { valid, verified, usable, c.prior or 0, comfortable, gravity, eps, -discomfort }
+    -- priors in bands of 0.25; within a band a power grasp before a precision one (the grasp
+    -- for holding and carrying, Cutkosky 1989, when it fits about as well)
+    local prior = c.prior or 0
+    local band = math.floor(prior * 4 + 1e-9) / 4
+    local power = c.kind == "power" and 1 or 0
+    local fitting_power = (prefer_power and power == 1 and prior >= 0.5) and 1 or 0
+    return { valid, verified, usable, fitting_power, band, power, prior, comfortable, gravity, eps, -discomfort }
   end
   table.sort(list, function(a, b)
     local ka, kb = key(a), key(b)
@@ -1094,11 +1246,13 @@ function M.plan(ctx, object, opts)
   -- its handle; the candidates are ranked by the prior at the size the hand holds,
   -- M.local_size.)
   local kinds = o.kinds or { power = true, precision = true }
+  -- with a region, the form and size of the part it names
+  local form = o.near and M.region_form(object, o.near, o.radius) or object.form
   local order = {}
   local kind_order = { power = 1, precision = 2, ["non-prehensile"] = 3 }
   for i, r in ipairs(plan.match.ranking) do
     if kinds[r.kind] then
-      local prior, note = M.prior(ctx, object, r.name)
+      local prior, note = M.prior(ctx, object, r.name, nil, form)
       order[#order + 1] = { name = r.name, kind = r.kind, rank = i, prior = prior, prior_note = note }
     end
   end
@@ -1109,34 +1263,39 @@ function M.plan(ctx, object, opts)
   end)
   -- at most aligning_shapes - 1 shapes of one kind, so that both kinds are tried
   local per_kind = {}
-  -- a second pass with the distance threshold relaxed by relax_threshold when no power shape a
-  -- person would use at the object's size (prior > 0) fits (scans leave samples a little off a
-  -- curved wall: the YCB mug fits power_sphere at 10 mm; the drill's handle the small-diameter
-  -- wrap, where only the light-tool grasp fits at 8 mm)
+  -- a second pass with the distance threshold relaxed by relax_threshold, and the fingers'
+  -- samples' by relax_finger_threshold, when no power shape made for the object's size and
+  -- form (prior 1) fits (scans leave samples a little off a curved wall: the YCB mug fits
+  -- power_sphere at 10 mm; the drill's handle the small-diameter wrap, where only the
+  -- light-tool grasp fits at 8 mm; a wrap made for a round handle fits the flat-sided mustard
+  -- bottle with its fingertips up to 16 mm off, which the closing closes)
   local found = {}
   plan.times.align = 0
   local thresholds = { o.distance_threshold }
   if o.relax_threshold then thresholds[2] = o.distance_threshold * o.relax_threshold end
   local done = {}
   for pass, threshold in ipairs(thresholds) do
-    -- the relaxed pass only when the first found no power shape of a positive prior (a person
-    -- takes a tool by its handle when it can; each shape tried costs 10-400 ms)
+    -- the relaxed pass only when the first found no power shape of prior 1 (a person takes a
+    -- tool by its handle when it can; each shape tried costs 10-400 ms)
     local human_power = false
     for _, a in ipairs(found) do
-      human_power = human_power or (a.kind == "power" and (a.prior or 0) > 0)
+      human_power = human_power or (a.kind == "power" and (a.prior or 0) >= 1)
     end
     if pass > 1 and (human_power or not kinds.power) and #found > 0 then break end
-    -- the relaxed pass looks for one more power shape, on top of what was found
-    local limit = pass > 1 and #found + 1 or o.aligning_shapes
+    -- the relaxed pass looks for up to two more power shapes of a positive prior, on top of
+    -- what was found
+    local limit = pass > 1 and #found + 2 or o.aligning_shapes
     local tried = 0
     for _, r in ipairs(order) do
       if tried >= o.shapes or #found >= limit then break end
       local kind_full = pass == 1 and (per_kind[r.kind] or 0) >= math.max(1, o.aligning_shapes - 1)
-      local wanted = pass == 1 or r.kind == "power"
+      local wanted = pass == 1 or (r.kind == "power" and r.prior > 0)
       if not kind_full then tried = tried + 1 end
       if not done[r.name] and not kind_full and wanted then
         say(("aligning %s (distance threshold %.1f mm)"):format(r.name, threshold * 1000))
-        local a = M.align(ctx, object, r.name, { epsilon_d = o.epsilon_d, distance_threshold = threshold })
+        local a = M.align(ctx, object, r.name, { epsilon_d = o.epsilon_d, distance_threshold = threshold, size = form.size,
+          finger_distance_threshold = pass > 1 and o.relax_finger_threshold
+            and math.max(threshold, o.distance_threshold * o.relax_finger_threshold) or 0 })
         plan.times.align = plan.times.align + a.seconds
         local record = { shape = r.name, kind = r.kind, match_rank = r.rank, prior = r.prior, prior_note = r.prior_note,
           alignments = #a.alignments, triangles = a.triangles, rejected_distance = a.rejected_distance,
@@ -1264,8 +1423,10 @@ function M.plan(ctx, object, opts)
     local X_start = cand.X_WH
     M.seat(ctx, object, cand)
     if not cand.failed then
+      local q_open = cand.q
       M.close(ctx, object, cand)
       M.clear_overlap(ctx, object, cand)
+      if cand.kind == "precision" then M.centre(ctx, object, cand, q_open) end
     end
     -- a wrist that moved farther than the upper body's tolerance is reached again
     local moved = la.distance(la.position(X_start), la.position(cand.X_WH))
@@ -1285,7 +1446,7 @@ function M.plan(ctx, object, opts)
     end
   end
   plan.times.quality = clock() - t_quality
-  rank_candidates(plan.candidates)
+  rank_candidates(plan.candidates, o.prefer_power)
   -- the k best are reported
   while #plan.candidates > math.max(o.k, 1) and o.k > 0 do table.remove(plan.candidates) end
 
@@ -1324,7 +1485,7 @@ function M.plan(ctx, object, opts)
     if ok then plan.pictures = { dir = o.pictures.dir, seconds = r.seconds, wall = r.wall, sheet_labels = r.sheet_labels } end
   end
   if not hold_ok then error(hold_err, 0) end
-  rank_candidates(plan.candidates)
+  rank_candidates(plan.candidates, o.prefer_power)
 
   local valid = 0
   for _, c in ipairs(plan.candidates) do
@@ -1417,6 +1578,12 @@ function M.hold_record(h)
            min_force_held_N = h.min_force_held or null, min_torque_held_Nm = h.min_torque_held or null,
            mass_kg = h.mass or null, friction = h.friction or null, torsional_friction_m = h.torsional_friction or null,
            grip_effort_N = h.grip_effort and round(h.grip_effort, 3) or null,
+           grip_fraction = h.grip_fraction and round(h.grip_fraction, 4) or null,
+           grips_tried = h.grips_tried and (function()
+             local t = {}
+             for i, r in ipairs(h.grips_tried) do t[i] = { grip_N = round(r.grip, 3), gravity_held = r.gravity_held } end
+             return t
+           end)() or null,
            grip_force_N = h.grip_force and round(h.grip_force, 3) or null,
            -- per run: the breakaway measured (the load held; null for gravity) and predicted
            -- (the load the settled contacts can balance, docs/physics.md), N or N m

@@ -294,7 +294,7 @@ int l_match(lua_State* L) {
 }
 
 // graspsim.grasp.align(db, obj, grasp_name [, {epsilon_d, distance_threshold,
-//   normal_tolerance_deg, refine, reject_penetration, max_penetration, max_triangles,
+//   finger_distance_threshold, normal_tolerance_deg, refine, reject_penetration, max_penetration, max_triangles,
 //   max_alignments, max_per_anchor, use_distance_grid, open_pressing_fingers, max_opening_deg,
 //   preshape_deg}]) -> {alignments = {{pose, position, palm_normal, finger_direction,
 //   rms_error, max_error, penetration}, ...}, triangles, rejected_distance,
@@ -304,12 +304,13 @@ int l_align(lua_State* L) {
     const LuaDatabase& d = db_check(L, 1);
     const LuaObject& o = obj_check(L, 2);
     const int g = grasp_index(L, d, 3);
-    check_options(L, 4, {"epsilon_d", "distance_threshold", "normal_tolerance_deg", "refine", "reject_penetration",
+    check_options(L, 4, {"epsilon_d", "distance_threshold", "finger_distance_threshold", "normal_tolerance_deg", "refine", "reject_penetration",
                          "max_penetration", "max_triangles", "max_alignments", "max_per_anchor",
                          "use_distance_grid", "open_pressing_fingers", "max_opening_deg", "preshape_deg"});
     AlignmentOptions ao;
     ao.epsilon_d = opt_number(L, 4, "epsilon_d", ao.epsilon_d);
     ao.distance_threshold = opt_number(L, 4, "distance_threshold", ao.distance_threshold);
+    ao.finger_distance_threshold = opt_number(L, 4, "finger_distance_threshold", ao.finger_distance_threshold);
     ao.normal_tolerance_deg = opt_number(L, 4, "normal_tolerance_deg", ao.normal_tolerance_deg);
     ao.refine = opt_boolean(L, 4, "refine", ao.refine);
     ao.reject_penetration = opt_boolean(L, 4, "reject_penetration", ao.reject_penetration);

@@ -490,6 +490,11 @@ void validate(const AlignmentOptions& o) {
   };
   pos(o.epsilon_d, "epsilon_d");
   pos(o.distance_threshold, "distance_threshold");
+  if (!std::isfinite(o.finger_distance_threshold) ||
+      (o.finger_distance_threshold != 0.0 && o.finger_distance_threshold < o.distance_threshold)) {
+    throw InputError("alignment option finger_distance_threshold must be 0 or >= distance_threshold (" +
+                     format_number(o.distance_threshold) + "), got " + format_number(o.finger_distance_threshold));
+  }
   if (!std::isfinite(o.normal_tolerance_deg) || o.normal_tolerance_deg < 0.0 || o.normal_tolerance_deg > 180.0) {
     throw InputError("alignment option normal_tolerance_deg must be in [0, 180], got " + format_number(o.normal_tolerance_deg));
   }
@@ -656,8 +661,18 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
   std::set<std::array<int32_t, 9>> tested, tried;
   nanoflann::SearchParams sp(32, 0.0f, false);
   const double lo_b = std::max(0.0, lab - eps), hi_b = lab + eps, lo_c = std::max(0.0, lac - eps), hi_c = lac + eps;
-  const double thr = options.distance_threshold;
-  const double coarse = options.refine ? 2.0 * thr : thr;
+  // the distance threshold of each contact sample (the fingers' may be larger)
+  std::vector<double> thr_k(hs.size(), options.distance_threshold);
+  if (options.finger_distance_threshold > 0.0) {
+    for (size_t k = 0; k < hs.size(); ++k) {
+      const int id = static_cast<int>(k);
+      const bool control = id == ia || id == ib || id == ic;
+      if (!control && hand.samples[static_cast<size_t>(grasp.sample_ids[k])].link >= 0) {
+        thr_k[k] = options.finger_distance_threshold;
+      }
+    }
+  }
+  const double coarse_factor = options.refine ? 2.0 : 1.0;
   // the contact samples by decreasing distance from the control frame's centroid (ties by index)
   std::vector<int> coarse_order(hs.size());
   {
@@ -737,7 +752,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         // before the fit, so the grid's lower bound is enough (it lets a few more through)
         bool ok = true;
         for (int k : coarse_order) {
-          if (object.distance_exceeds(X * hs[static_cast<size_t>(k)].p, coarse)) {
+          if (object.distance_exceeds(X * hs[static_cast<size_t>(k)].p, coarse_factor * thr_k[static_cast<size_t>(k)])) {
             ok = false;
             break;
           }
@@ -779,7 +794,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         // no contact sample provably beyond the threshold (the grid's lower bounds only)
         auto near_contact = [&](const Eigen::Isometry3d& Y) {
           for (int k : coarse_order) {
-            if (object.distance_exceeds(Y * (*sample_p)[static_cast<size_t>(k)], thr)) return false;
+            if (object.distance_exceeds(Y * (*sample_p)[static_cast<size_t>(k)], thr_k[static_cast<size_t>(k)])) return false;
           }
           return true;
         };
@@ -787,6 +802,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
           if (!near_contact(Y)) return false;
           for (int k : coarse_order) {
             const Vector3d p = Y * (*sample_p)[static_cast<size_t>(k)];
+            const double thr = thr_k[static_cast<size_t>(k)];
             if (object.approximate_closest_point(p, true).distance <= thr) continue;  // an upper bound
             if (object.distance_bounds(p).upper > thr && object.distance(p, thr) > thr) return false;
           }
@@ -855,6 +871,7 @@ AlignmentResult align_grasp(const GraspShape& grasp, const HandModel& hand,
         double sum2 = 0.0, worst = 0.0;
         for (size_t k = 0; k < hs.size(); ++k) {
           const Vector3d p = X * (*sample_p)[k];
+          const double thr = thr_k[k];
           // (the search within an upper bound of the distance is faster)
           const double d = object.distance(p, std::min(thr, object.approximate_closest_point(p, true).distance));
           GS_CHECK(d <= thr);

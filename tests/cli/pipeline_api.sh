@@ -130,6 +130,17 @@ local air = table.concat(pipeline.posture_reasons(ctx, { shape = "small_diameter
 assert(air:find("ring pip flexion at its limit", 1, true), "limit without touching: " .. air)
 -- the human prior: a 40 mm handle suits the small wrap better than the large one
 assert(pipeline.prior(ctx, handle, "small_diameter", 0.04) > pipeline.prior(ctx, handle, "large_diameter", 0.04), "prior")
+-- and falls linearly outside the shape's sizes: small_diameter is for 20-45 mm; 15% above is
+-- 0.75, 30% 0.5, 60% and more 0
+local function near(a, b) return math.abs(a - b) < 1e-9 end
+assert(near(pipeline.prior(ctx, handle, "small_diameter", 0.045 * 1.15), 0.75), "prior 15% off")
+assert(near(pipeline.prior(ctx, handle, "small_diameter", 0.045 * 1.3), 0.5), "prior 30% off")
+assert(pipeline.prior(ctx, handle, "small_diameter", 0.045 * 1.7) == 0, "prior 70% off")
+-- a region's form: the samples within 10 mm of the middle of the 40 mm handle's wall span the
+-- wall's arc, not the whole 140 mm handle
+local rf = assert(pipeline.region_form(handle, { 0.02, 0, 0 }, 0.01))
+assert(rf.extents[3] <= 0.0201 and rf.extents[3] > 0.015, "region extents " .. rf.extents[3])
+assert(pipeline.region_form(handle, { 1, 1, 1 }, 0.01) == nil, "an empty region has a form")
 -- one friction: the quality's cone is the object's friction
 assert(wrap.quality.mu == handle.friction, "quality friction")
 -- a region: poses outside it are dropped

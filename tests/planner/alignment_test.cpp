@@ -1,6 +1,7 @@
 #include <graspsim/planner/alignment.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/grasp_database.h>
+#include <graspsim/planner/kinematics.h>
 #include <graspsim/planner/mesh_io.h>
 #include <graspsim/planner/mesh_primitives.h>
 #include <graspsim/planner/shape_matching.h>
@@ -229,6 +230,43 @@ TEST(Alignment, APreshapedShapeFitsASmallerCylinder) {
   AlignmentOptions bad = o;
   bad.preshape_deg = 95.0;
   EXPECT_THROW(align_on(cyl, "large_diameter", 1, bad), InputError);
+}
+
+// the fingers' own distance threshold (AlignmentOptions::finger_distance_threshold): the
+// large-diameter wrap, made for a round bottle, does not fit the flat-sided YCB mustard bottle
+// with every sample within 10 mm (measured 2026-12-22: 0 alignments), but does with the finger
+// samples other than the control frame's within 16 mm (29); the palm and control frame's
+// samples stay within 10 mm
+TEST(Alignment, FingerSamplesMayStandOffAFlatSide) {
+  const TriangleMesh m = load_mesh(std::string(GRASPSIM_SHARED_MESHES_DIR) + "/ycb_006_mustard_bottle.obj").mesh;
+  AlignmentOptions o;
+  o.distance_threshold = 0.010;
+  const AlignRun strict = align_on(m, "large_diameter", 1, o);
+  AlignmentOptions loose = o;
+  loose.finger_distance_threshold = 0.016;
+  const AlignRun fingers = align_on(m, "large_diameter", 1, loose);
+  EXPECT_EQ(strict.result.alignments.size(), 0u);
+  ASSERT_GE(fingers.result.alignments.size(), 3u);
+  const GraspShape& g = db().grasps[static_cast<size_t>(db().find("large_diameter"))];
+  const MeshDistance md(m);
+  int stand_off = 0;
+  for (const Alignment& a : fingers.result.alignments) {
+    KinematicState st;
+    forward_kinematics(hand().tree, a.q, &st);
+    for (size_t k = 0; k < g.samples_H.size(); ++k) {
+      const HandSample& hs = hand().samples[static_cast<size_t>(g.sample_ids[k])];
+      const bool control = static_cast<int>(k) == g.control_frame[0] || static_cast<int>(k) == g.control_frame[1] ||
+                           static_cast<int>(k) == g.control_frame[2];
+      const double d = md.query(a.X_OH * point_position(st, hs.link, hs.p_L)).distance;
+      const double limit = (control || hs.link < 0) ? o.distance_threshold : loose.finger_distance_threshold;
+      EXPECT_LE(d, limit + 1e-9) << hs.name;
+      if (d > o.distance_threshold) ++stand_off;
+    }
+  }
+  EXPECT_GT(stand_off, 0);
+  AlignmentOptions bad = o;
+  bad.finger_distance_threshold = 0.005;  // below distance_threshold
+  EXPECT_THROW(align_on(m, "large_diameter", 1, bad), InputError);
 }
 
 // the distance grid behind the alignment's fast tests: its bounds must contain the exact

@@ -48,6 +48,11 @@ namespace gs {
 struct AlignmentOptions {
   double epsilon_d = 0.006;           // m, side-length tolerance of matching triangles
   double distance_threshold = 0.008;  // m, max distance of every contact sample to the surface
+  // m, the same for the contact samples on the fingers (not the palm, not the control frame's
+  // three), which the closing then moves onto the surface: a wrap made for a round handle
+  // fits a flat-sided bottle with its palm and control frame while its fingertips stand off;
+  // 0 = distance_threshold; else >= distance_threshold
+  double finger_distance_threshold = 0.0;
   double normal_tolerance_deg = 50;   // max angle between hand and object sample normals at
                                       // the triangle's corners and after the fit (180 = off)
   bool refine = true;                 // least-squares refinement over all contact samples
