@@ -28,6 +28,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(meshoptimizer REQUIRED)
 # bullet in double precision only (REFERENCE.md §6: never mix builds)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
@@ -57,7 +58,7 @@ endfunction()
 graspsim_module(graspsim_planner planner)
 target_link_libraries(graspsim_planner
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::IPOPT PkgConfig::QHULL)
+  PRIVATE PkgConfig::IPOPT PkgConfig::QHULL meshoptimizer::meshoptimizer)
 target_include_directories(graspsim_planner PRIVATE ${NANOFLANN_INCLUDE_DIR} ${GLPK_INCLUDE_DIR})
 target_link_libraries(graspsim_planner PRIVATE ${GLPK_LIBRARY})
 target_compile_definitions(graspsim_planner PUBLIC

@@ -12,8 +12,8 @@ packages=(
   libeigen3-dev coinor-libipopt-dev libqhull-dev libglpk-dev
   # scripting, headless rendering, images
   liblua5.4-dev libosmesa6-dev libpng-dev libstb-dev
-  # data structures and formats
-  libnanoflann-dev nlohmann-json3-dev
+  # data structures and formats, mesh simplification
+  libnanoflann-dev nlohmann-json3-dev libmeshoptimizer-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -104,6 +104,10 @@ M.object_defaults = {
   -- to this x its normal force, in the quality (its soft-finger wrenches) and in the hold test
   -- (bullet's spinning friction): 2 mm, the hold test's skin (docs/physics.md)
   torsional_friction = 0.002,
+  -- a fine mesh is planned on a simplified copy (mesh:simplify, planner/mesh_simplify.h: at
+  -- most 50k triangles, the surface moved at most 0.05 mm): true, a table of mesh:simplify's
+  -- options, or false (the mesh as given)
+  simplify = true,
 }
 
 -- source: a file path or a graspsim Mesh. -> object {mesh, info, name, path, X_WO, warnings,
@@ -127,6 +131,15 @@ function M.object(ctx, source, opts)
   else
     mesh, warnings = source, {}
     if factor * o.scale ~= 1 then error("pipeline.object: units/scale apply to files only", 2) end
+  end
+  local simplified
+  if o.simplify then
+    local m, r = mesh:simplify(type(o.simplify) == "table" and o.simplify or nil)
+    if r.simplified then
+      mesh, simplified = m, r
+      warnings[#warnings + 1] = ("%s: planned on a simplified copy, %d of its %d triangles (the surface moved "
+        .. "%.3f mm at most)"):format(path or mesh:info().name, r.triangles, r.triangles_before, r.error * 1000)
+    end
   end
   local info = mesh:info()
   if not (info.area > 0) or info.max_extent < 1e-4 then
@@ -183,6 +196,7 @@ function M.object(ctx, source, opts)
                 size = { size[1], size[2] }, thickness = 0.03 }
   end
   return { mesh = mesh, info = info, name = name, path = path, X_WO = X_WO, warnings = warnings, support = support,
+           simplified = simplified,
            density = o.density, mass = o.mass or nil, friction = o.friction, torsional_friction = o.torsional_friction,
            form = M.object_form(info) }
 end
@@ -278,7 +292,7 @@ function M.match(ctx, object, opts)
 end
 
 M.align_defaults = {
-  epsilon_d = 0.006, distance_threshold = 0.008, max_alignments = 500,
+  epsilon_d = 0.006, distance_threshold = 0.008, max_alignments = 150,
   finger_distance_threshold = 0,  -- m, the fingers' samples (graspsim.grasp.align); 0: the same
   -- the preshapes tried in this order (deg of the fingers' closing parameter, > 0 closes;
   -- graspsim.grasp.align's preshape_deg) until one gives min_alignments: each database shape
@@ -1832,6 +1846,8 @@ function M.report(ctx, object, plan, opts)
                  center_m = vec_round({ object.support.center[1], object.support.center[2], 0 }, 6),
                  size_m = { round(object.support.size[1], 6), round(object.support.size[2], 6) } } or null,
                warnings = object.warnings,
+               simplified = object.simplified and { triangles_before = object.simplified.triangles_before,
+                 triangles = object.simplified.triangles, error_mm = round(object.simplified.error * 1000, 4) } or null,
                summary = ("%.0f x %.0f x %.0f mm, %s"):format((info.bbox_max[1] - info.bbox_min[1]) * 1000,
                  (info.bbox_max[2] - info.bbox_min[2]) * 1000, (info.bbox_max[3] - info.bbox_min[3]) * 1000,
                  info.closed and "closed" or "open") },

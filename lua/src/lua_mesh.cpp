@@ -1,10 +1,12 @@
 // graspsim.mesh: triangle meshes (graspsim.Mesh objects): loading, primitives, properties.
-// Thin wrappers over mesh_io.h, mesh_primitives.h and mesh_properties.h; metres.
+// Thin wrappers over mesh_io.h, mesh_primitives.h, mesh_properties.h and mesh_simplify.h;
+// metres.
 #include <graspsim/lua/bindings.h>
 #include <graspsim/lua/lua_util.h>
 #include <graspsim/planner/mesh_io.h>
 #include <graspsim/planner/mesh_primitives.h>
 #include <graspsim/planner/mesh_properties.h>
+#include <graspsim/planner/mesh_simplify.h>
 
 #include <Eigen/Geometry>
 
@@ -131,7 +133,34 @@ int m_mesh_bounds(lua_State* L) {
   });
 }
 
-const luaL_Reg kMeshMethods[] = {{"info", m_mesh_info}, {"bounds", m_mesh_bounds}, {nullptr, nullptr}};
+// mesh:simplify([{max_triangles, max_error}]) -> mesh, {simplified, triangles_before,
+// triangles, error} (planner/mesh_simplify.h; the mesh itself when within the budget)
+int m_mesh_simplify(lua_State* L) {
+  return guarded(L, [&] {
+    const std::shared_ptr<const TriangleMesh> mesh = check_shared<const TriangleMesh>(L, 1, kMeshClass);
+    check_options(L, 2, {"max_triangles", "max_error"});
+    SimplifyOptions o;
+    o.max_triangles = static_cast<int>(opt_integer(L, 2, "max_triangles", o.max_triangles));
+    o.max_error = opt_number(L, 2, "max_error", o.max_error);
+    SimplifyResult r = simplify_mesh(*mesh, o);
+    const auto triangles = static_cast<lua_Integer>(r.mesh.triangles.size());
+    if (r.simplified) {
+      mesh_push(L, std::move(r.mesh));
+    } else {
+      lua_pushvalue(L, 1);
+    }
+    lua_createtable(L, 0, 4);
+    lua_pushboolean(L, r.simplified);
+    lua_setfield(L, -2, "simplified");
+    set_integer(L, "triangles_before", r.triangles_before);
+    set_integer(L, "triangles", triangles);
+    set_number(L, "error", r.error);
+    return 2;
+  });
+}
+
+const luaL_Reg kMeshMethods[] = {
+    {"info", m_mesh_info}, {"bounds", m_mesh_bounds}, {"simplify", m_mesh_simplify}, {nullptr, nullptr}};
 
 }  // namespace
 

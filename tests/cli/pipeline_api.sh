@@ -147,6 +147,13 @@ assert(wrap.quality.mu == handle.friction, "quality friction")
 local far = pipeline.plan(ctx, handle, { hold = "none", refine = false, near = { 1, 1, 1 }, radius = 0.01 })
 assert(far.status == "no_alignment" and far.message:find("in the region", 1, true), "region: " .. tostring(far.message))
 raises(function() pipeline.plan(ctx, handle, { near = { 0, 0, 0 } }) end, "near and radius go together")
+-- a fine mesh is planned on a simplified copy, said in the warnings; simplify = false keeps it
+local fine = graspsim.mesh.sphere{ radius = 0.03, subdivisions = 7 }
+local fo = assert(pipeline.object(ctx, fine))
+assert(fo.simplified and fo.info.num_triangles <= 50000 and fo.simplified.triangles_before > 300000, "not simplified")
+assert(table.concat(fo.warnings, " "):find("simplified copy", 1, true), "no warning of the simplification")
+local kept = assert(pipeline.object(ctx, fine, { simplify = false }))
+assert(not kept.simplified and kept.info.num_triangles > 300000, "simplify = false simplified")
 print("pipeline api ok")
 LUA
 "$exe" run "$out/api.lua" || { echo "FAIL: pipeline api" >&2; exit 1; }
