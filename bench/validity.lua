@@ -8,7 +8,8 @@
 -- postures) and human (its hand shape is one of the object's labels: the shapes a person would
 -- use, Cutkosky 1989, with the reasoning beside each label), and why not; then the totals
 -- against the targets: >= 90% of the objects valid and human, penetration <= 1 mm on every valid
--- grasp, median wall time <= 2 s.
+-- grasp, median wall time <= 2 s; and over every reported candidate the contact stage's target:
+-- >= 95% with penetration <= 1 mm and every part the hand shape names touching.
 --
 -- A third of the objects are a holdout (`holdout = true`), kept aside while tuning: by default
 -- they are left out; --holdout only runs them, --holdout all runs everything.
@@ -120,6 +121,9 @@ end
 
 local rows, walls = {}, {}
 local n, valid_n, human_n, both_n, worst_pen = 0, 0, 0, 0, 0
+-- the contact stage (issue 18 item 2) over every candidate each plan closed (report.json's
+-- contact_stage): penetration <= 1 mm and every part its hand shape names touching
+local closed_n, contact_n = 0, 0
 print(("%-26s %-7s %-16s %-6s %-6s %6s %-22s %7s %6s  %s"):format("object", "set", "best shape", "valid", "human",
   "pen mm", "touching", "gravity", "wall s", "why not"))
 for _, o in ipairs(objects) do
@@ -139,6 +143,9 @@ for _, o in ipairs(objects) do
     if not best then why[#why + 1] = r and tostring(r.message) or tostring(code) end
     if best and not valid then why[#why + 1] = table.concat(best.reasons, "; ") end
     if best and not human then why[#why + 1] = best.hand_shape .. " is not a shape a person would use here" end
+    if r and type(r.contact_stage) == "table" then
+      closed_n, contact_n = closed_n + r.contact_stage.closed, contact_n + r.contact_stage.clean
+    end
     local pen = best and type(best.penetration_mm) == "number" and best.penetration_mm or nil
     if valid then
       valid_n = valid_n + 1
@@ -166,4 +173,7 @@ print(("objects %d (holdout: %s): valid %d (%.0f%%), human %d (%.0f%%), valid an
 print(("target valid and human >= 90%%: %.0f%% %s"):format(pct(both_n), pct(both_n) >= 90 and "MET" or "NOT MET"))
 print(("target penetration <= 1 mm on every valid grasp: worst %.2f mm %s"):format(worst_pen,
   worst_pen <= 1.0 and "MET" or "NOT MET"))
+local contact_pct = closed_n > 0 and 100 * contact_n / closed_n or 0
+print(("target contact: penetration <= 1 mm and every named part touching on >= 95%% of the %d closed candidates: "
+  .. "%.0f%% %s"):format(closed_n, contact_pct, contact_pct >= 95 and "MET" or "NOT MET"))
 print(("target graspsim plan <= 2 s wall (median): %.2f s %s"):format(med, med <= 2.0 and "MET" or "NOT MET"))

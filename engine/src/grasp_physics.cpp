@@ -1004,8 +1004,14 @@ Eigen::VectorXd phys_preload_targets(const HandModel& model, const Eigen::Isomet
   for (int f = 0; f < kNumFingers; ++f) {
     const double force = o.contact_stiffness > 0.0 ? finger_force[static_cast<size_t>(f)] / o.contact_stiffness : 0.0;
     if (!(force > 0.0)) continue;
-    // the skin acts from contact_slop deep in bullet's geometry (the exact surface + the margin)
-    const double depth = force + std::max(0.0, phys_contact_slop(o) - kWorldHullMargin);
+    // the skin acts from contact_slop deep in bullet's geometry (the exact surface + the
+    // margin), and a contact whose exact gap is larger than the margin has that much to go
+    // first (its smallest gap: the contacts' penetration is minus their exact gap)
+    double gap_min = std::numeric_limits<double>::infinity();
+    for (const WorldContact& c : contacts)
+      if (c.link >= 0 && static_cast<int>(model.joint_finger[c.link]) == f) gap_min = std::min(gap_min, -c.penetration);
+    const double to_go = std::isfinite(gap_min) ? std::max(0.0, gap_min - kWorldHullMargin) : 0.0;
+    const double depth = force + std::max(0.0, phys_contact_slop(o) - kWorldHullMargin) + to_go;
     const FingerChain& ch = chains[static_cast<size_t>(f)];
     double v_max = 0.0;  // largest speed (m per unit of the closing parameter) of a contact into the object
     for (const WorldContact& c : contacts) {
@@ -1078,6 +1084,13 @@ PhysSqueeze phys_squeeze(const HandModel& model, const Eigen::Isometry3d& X_WH, 
   return out;
 }
 
+// the radius of the capsule named `name` of the model (0 when there is none)
+double capsule_radius(const HandModel& model, const std::string& name) {
+  for (const HandCapsule& c : model.capsules)
+    if (c.name == name) return c.radius;
+  return 0.0;
+}
+
 }  // namespace
 
 std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Isometry3d& X_WH,
@@ -1093,7 +1106,14 @@ std::vector<WorldContact> exact_contacts(const HandModel& model, const Eigen::Is
     const MeshDistanceResult r = dist->closest_point(c.p_O);
     WorldContact w;
     w.p_W = X_WO * r.closest;
-    w.n_W = -(X_WO.linear() * r.normal);
+    // the contact normal: from the collider's nearest point (a capsule's axis point, a prism's
+    // surface point) to the surface point, where that point is outside the object; the mesh's
+    // normal there is a face's, or at an edge or a vertex the average of its faces', which
+    // tilts a fingertip beside a lid's rim edge by 45 deg
+    const bool outside = c.capsule ? c.gap > -capsule_radius(model, c.name) : c.gap > 0.0;
+    const Eigen::Vector3d d_O = r.closest - c.p_O;
+    const Eigen::Vector3d n_O = outside && d_O.norm() > 1e-7 ? Eigen::Vector3d(d_O.normalized()) : Eigen::Vector3d(-r.normal);
+    w.n_W = X_WO.linear() * n_O;
     w.penetration = -c.gap;
     w.link = c.link;
     w.link_name = c.link < 0 ? "palm"
@@ -1120,22 +1140,38 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
   Eigen::VectorXd q_closed = q_given;
   bool opened = false;
   if (options.max_start_overlap >= 0.0) {
-    KinematicState st;
-    forward_kinematics(model.tree, q_given, &st);
-    const double overlap = deepest_overlap(hand_clearances(model, st, *shared_mesh_distance(object), X_WO.inverse() * X_WH));
-    if (overlap > options.max_start_overlap) {
-      World w;
-      const int h = w.add_hand(model, X_WH);
-      ObjectOptions oo;
-      oo.X_WO = X_WO;
-      const int o = w.add_object(object, oo);
-      CloseOptions co;
-      co.fingers = {false, false, false, false, false};
-      co.touch_tolerance = options.max_start_overlap;
-      q_closed = close_hand(w, h, o, q_given, co).q;
+    // bullet's skin acts where a collider meets the object's hull, kWorldHullMargin outside
+    // its surface: a finger closer than that (less max_start_overlap) presses before any
+    // squeeze. Each such finger opens in its closing ratios, 0.25 deg of its closing parameter
+    // at a time, until its colliders clear the hull (exact gaps); the squeeze then presses its
+    // force from there (phys_preload_targets counts the gap)
+    const std::shared_ptr<const MeshDistance> dist = shared_mesh_distance(object);
+    const Eigen::Isometry3d X_OH = X_WO.inverse() * X_WH;
+    const auto chains = finger_flexion_chains(model);
+    HandClearanceOptions hco;
+    hco.convexes = false;  // the fingers' capsules (the palm prisms do not move)
+    auto finger_gap = [&](const Eigen::VectorXd& q, int f) {
+      KinematicState st;
+      forward_kinematics(model.tree, q, &st);
+      double g = std::numeric_limits<double>::infinity();
+      for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH, hco))
+        if (c.finger == f) g = std::min(g, c.gap);
+      return g;
+    };
+    const double clear = kWorldHullMargin - options.max_start_overlap;
+    double deepest = 0.0;
+    for (int f = 0; f < kNumFingers; ++f) {
+      const double g0 = finger_gap(q_closed, f);
+      if (!(g0 < clear)) continue;
+      deepest = std::max(deepest, kWorldHullMargin - g0);
+      for (int it = 0; it < 240 && finger_gap(q_closed, f) < kWorldHullMargin; ++it) {
+        if (!flex_finger(model, chains[static_cast<size_t>(f)], -0.25 * kDeg, &q_closed)) break;
+      }
       opened = true;
-      res.warnings.push_back("the start posture overlapped the object by " + format_number(overlap * 1000) +
-                             " mm: its fingers were opened out of the overlap first");
+    }
+    if (opened) {
+      res.warnings.push_back("the start posture pressed into bullet's skin by up to " + format_number(deepest * 1000) +
+                             " mm: those fingers were opened to clear it, so that the squeeze alone presses");
     }
   }
   res.q_closed = q_closed;
@@ -1213,7 +1249,14 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
       const PhysSqueeze sq = phys_squeeze(model, X_WH, q_closed, contacts_closed, com_W, options);
       res.squeeze_force = sq.normal_force;
       res.squeeze_status = sq.status;
-      force = sq.finger_force;
+      // no balanced squeeze at the closed contacts (their normals cannot cancel: all on one
+      // side of a rim, or a contact set the settling will change): each finger presses its
+      // squeeze force as given, and the object settles where they balance
+      if (sq.normal_force > 0.0) {
+        force = sq.finger_force;
+      } else if (!sq.status.empty()) {
+        res.squeeze_status = "unbalanced";
+      }
     }
     target = phys_preload_targets(model, X_WH, q_closed, contacts_closed, force, options);
     // a motor presses its finger's preload with room to spare (twice it at the fingertip)

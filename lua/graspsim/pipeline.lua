@@ -743,6 +743,10 @@ M.hold_defaults = {
   -- 8 N for a man (squeezed pinches are thrown out, docs/physics.md)
   precision_grip_fraction = 0.015,
   max_grip_fraction = 0.3,
+  -- m: fingers pressing into bullet's skin (0.5 mm outside the surface) by more than this are
+  -- opened to clear it before the hold (graspsim.physics.hold's max_start_overlap): the grip
+  -- comes from the squeeze alone, not from the skin springs of an overlap. < 0: held as closed
+  max_start_overlap = 0.0,
 }
 
 -- the grips (N) the hold test tries, lightest first, for the person of ctx and a grasp of
@@ -808,7 +812,7 @@ function M.hold(ctx, object, cand, opts)
         pose = cand.X_OH, density = object.density, mass = object.mass, friction = object.friction, hand_friction = 1.0,
         torsional_friction = object.torsional_friction,
         squeeze_force = (grip - thumb) / math.max(fingers, 1), thumb_squeeze_force = thumb,
-        gravity_tests = true, force_ramps = all, torque_ramps = all, weakest_direction = all })
+        max_start_overlap = o.max_start_overlap, gravity_tests = true, force_ramps = all, torque_ramps = all, weakest_direction = all })
     end
     -- the lightest grip that holds every gravity direction (the last tried when none does);
     -- a full test runs its ramps at that grip
@@ -957,6 +961,17 @@ function M.posture_reasons(ctx, cand, touching, opts)
     end
   end
   return reasons
+end
+
+-- whether a validated candidate's contact is clean: no collider deeper than max_penetration,
+-- every finger its hand shape names and (when the shape requires it) the palm touching
+function M.contact_clean(ctx, cand)
+  local v = cand.validity
+  if v.penetration > M.validate_defaults.max_penetration then return false end
+  for _, f in ipairs(M.shape_fingers(ctx, cand.shape)) do
+    if (v.touching[f] or 0) == 0 then return false end
+  end
+  return not ctx.db:grasp(cand.shape).requires.palm or v.touching.palm > 0
 end
 
 -- the validity of a closed candidate (after the quality and, where it ran, the hold test):
@@ -1460,6 +1475,15 @@ function M.plan(ctx, object, opts)
     end
   end
   plan.times.quality = clock() - t_quality
+  -- the contact stage over every candidate closed (issue 18 item 2): no collider deeper than
+  -- max_penetration and every part its hand shape names touching (M.contact_clean)
+  plan.contact = { closed = 0, clean = 0 }
+  for _, cand in ipairs(plan.candidates) do
+    if cand.validity then
+      plan.contact.closed = plan.contact.closed + 1
+      if M.contact_clean(ctx, cand) then plan.contact.clean = plan.contact.clean + 1 end
+    end
+  end
   rank_candidates(plan.candidates, o.prefer_power)
   -- the k best are reported
   while #plan.candidates > math.max(o.k, 1) and o.k > 0 do table.remove(plan.candidates) end
@@ -1839,6 +1863,9 @@ function M.report(ctx, object, plan, opts)
   return {
     graspsim = graspsim.version, seed = ctx.seed, status = plan.status, message = plan.message or graspsim.json_null,
     missing_reach_mm = plan.missing_m and round(plan.missing_m * 1000, 1) or graspsim.json_null,
+    -- every candidate closed (not only the reported ones): how many, and how many with no
+    -- collider deeper than 1 mm and every part the hand shape names touching
+    contact_stage = plan.contact and { closed = plan.contact.closed, clean = plan.contact.clean } or graspsim.json_null,
     object = { name = object.name, path = object.path or graspsim.json_null, units = o.units or "m",
                scale = o.scale or 1, closed = info.closed, volume_m3 = info.volume, area_m2 = info.area,
                extent_m = vec_round(la.sub(info.bbox_max, info.bbox_min), 6), X_WO = object.X_WO,

@@ -1,6 +1,7 @@
 #include <graspsim/engine/grasp_physics.h>
 #include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/hand_clearance.h>
+#include <graspsim/planner/palm_seating.h>
 #include <graspsim/planner/mesh_cache.h>
 #include <graspsim/planner/alignment.h>
 #include <graspsim/planner/clustering.h>
@@ -871,16 +872,13 @@ TEST(GraspPhysics, DefaultCapsAreFiftyTimesTheWeightAndTheL1BoundIsEpsilonTimesT
 namespace gs {
 namespace {
 
-// a posture that overlaps the object is opened out of the overlap before the hold (issue 18
-// item 3: the grip from the squeeze, not from an overlap): the planner's wrap of the 40 mm
-// cylinder closed 8 deg further (its fingers ~10 mm into the cylinder), held with no squeeze,
-// grips through the overlap's skin springs when held as given (max_start_overlap < 0, the
-// default: 97 N,
-// measured 2026-12-22); opened out of it first (max_start_overlap 1 mm), the grip falls by more
-// than half (39 N: what is
-// left comes from the overlaps within the 1 mm tolerance, which still press; not yet zero) and
-// the hold test says so in a warning; with the squeeze it holds
-TEST(GraspPhysics, AnOverlappingPostureIsOpenedBeforeTheHold) {
+// the grip comes from the squeeze, not from an overlap (issue 18 item 3): the planner's wrap of
+// the 40 mm cylinder (its palm seated on the surface) closed 8 deg further, its fingers ~10 mm
+// into the cylinder, held with no squeeze, holds through the overlap's skin springs when held as
+// given (max_start_overlap < 0: 6 of 6 gravity directions, grip 60-100 N, measured 2026-12-22);
+// with its fingers opened until they clear bullet's skin (max_start_overlap 0) the same
+// posture has no grip left and drops; with the squeeze it holds again
+TEST(GraspPhysics, AGraspHeldOnlyByAnOverlapDrops) {
   const AlignedGrasp g(make_cylinder(0.02, 0.14, 48, "cylinder"), "small_diameter");
   ASSERT_TRUE(g.aligned);
   Eigen::VectorXd deep = g.closed.q;
@@ -888,24 +886,30 @@ TEST(GraspPhysics, AnOverlappingPostureIsOpenedBeforeTheHold) {
   for (int f = 1; f < kNumFingers; ++f) flex_finger(g.model, chains[static_cast<size_t>(f)], 8.0 * kDeg, &deep);
   KinematicState st;
   forward_kinematics(g.model.tree, deep, &st);
-  const double overlap = deepest_overlap(hand_clearances(g.model, st, *shared_mesh_distance(g.mesh), g.X_WH));
+  const std::shared_ptr<const MeshDistance> md = shared_mesh_distance(g.mesh);
+  const Eigen::Isometry3d X_WH = seat_palm(g.model, st, *md, g.X_WH, true).X_OH;
+  const double overlap = deepest_overlap(hand_clearances(g.model, st, *md, X_WH));
   ASSERT_GT(overlap, 0.002) << "the deeper posture overlaps by " << overlap * 1000 << " mm";
   HoldOptions o = gravity_only();
   o.squeeze_force = o.thumb_squeeze_force = 0.0;
-  o.max_start_overlap = 0.001;
+  o.max_start_overlap = 0.0;
   HoldOptions as_given = o;
   as_given.max_start_overlap = -1.0;
-  const HoldResult by_overlap = hold_test(g.model, g.X_WH, deep, g.mesh, Eigen::Isometry3d::Identity(), {}, as_given);
-  const HoldResult opened = hold_test(g.model, g.X_WH, deep, g.mesh, Eigen::Isometry3d::Identity(), {}, o);
-  EXPECT_GE(by_overlap.gravity_held, 5) << "the overlap's springs, grip " << by_overlap.grip_force << " N";
-  EXPECT_LT(opened.grip_force, 0.5 * by_overlap.grip_force);
+  const HoldResult by_overlap = hold_test(g.model, X_WH, deep, g.mesh, Eigen::Isometry3d::Identity(), {}, as_given);
+  const HoldResult opened = hold_test(g.model, X_WH, deep, g.mesh, Eigen::Isometry3d::Identity(), {}, o);
+  std::printf("held as given: %d of 6, grip %.1f N; opened: %d of 6, grip %.2f N\n", by_overlap.gravity_held,
+              by_overlap.grip_force, opened.gravity_held, opened.grip_force);
+  EXPECT_EQ(by_overlap.gravity_held, 6) << "the overlap's springs, grip " << by_overlap.grip_force << " N";
+  EXPECT_GT(by_overlap.grip_force, 20.0);
+  EXPECT_LT(opened.grip_force, 0.1 * by_overlap.grip_force);
+  EXPECT_LE(opened.gravity_held, 3) << "held without a squeeze, grip " << opened.grip_force << " N";
   ASSERT_FALSE(opened.warnings.empty());
-  EXPECT_NE(opened.warnings.front().find("opened out of the overlap"), std::string::npos);
-  HoldOptions squeezed = gravity_only();
+  EXPECT_NE(opened.warnings.front().find("opened to clear it"), std::string::npos);
+  HoldOptions squeezed = o;
   squeezed.squeeze_force = 4.0;
   squeezed.thumb_squeeze_force = 8.0;
-  const HoldResult gripped = hold_test(g.model, g.X_WH, deep, g.mesh, Eigen::Isometry3d::Identity(), {}, squeezed);
-  EXPECT_GE(gripped.gravity_held, 5) << "with the squeeze, grip " << gripped.grip_force << " N";
+  const HoldResult gripped = hold_test(g.model, X_WH, deep, g.mesh, Eigen::Isometry3d::Identity(), {}, squeezed);
+  EXPECT_EQ(gripped.gravity_held, 6) << "with the squeeze, grip " << gripped.grip_force << " N";
 }
 
 // mechanics of a two-fingertip pinch (issue 19 item 3): a box squeezed between the thumb and

@@ -140,12 +140,13 @@ struct HoldOptions {
   double squeeze_force = 2.0;        // N per touching finger (0: no squeeze, a rigid cage)
   double thumb_squeeze_force = -1.0;  // N for the thumb, which opposes the fingers (< 0: squeeze_force)
   double preload_deg = 5.0;          // deg, largest squeeze advance of a joint (position preload)
-  // m: a closed posture whose colliders overlap the object deeper than this (exact clearance)
-  // first has its fingers opened out of the overlap (close_hand with no finger closing), so
-  // that the grip comes from the squeeze and not from an overlap's skin springs; the planner's
-  // valid postures overlap by at most 1 mm. < 0 (the default): held as given. Not the default
-  // because the overlaps within 1 mm still press (the skin acts from the exact surface with the
-  // position preload), and the mechanics fixtures' wraps overlap by up to 4.4 mm at a finger
+  // m: bullet's skin acts where a collider meets the object's hull, kWorldHullMargin (0.5 mm)
+  // outside its exact surface. >= 0: a finger of the closed posture that comes closer to the
+  // object than that by more than this is opened (its closing ratios, 0.25 deg steps) until its
+  // capsules clear the hull, so that the grip comes from the squeeze alone and not from an
+  // overlap's skin springs (the squeeze's preload counts the gap it then has to go: issue 18
+  // item 3); the planner holds with 0. < 0 (the default): held as given (the mechanics
+  // fixtures' wraps overlap by up to 4.4 mm at a finger, and their palms are not seated)
   double max_start_overlap = -1.0;
   // the position preload's per-finger forces: true, each finger's share of the largest squeeze
   // the closed contacts can balance (planner/contact_forces.h: no net force or torque on the
