@@ -102,16 +102,19 @@ for _, m in ipairs(meshes) do
     if opt.max and #grasps >= opt.max then break end
     if cand.closed and cand.status ~= "failed" and cand.status ~= "rejected" then
       cand.rank = i
-      local grip = pipeline.grip(ctx, cand.kind, {})
-      record(m.name, cand, "as planned", pipeline.hold(ctx, object, cand, { tests = "full" }))
+      -- the person's starting grip, fixed (not grown until it holds: the study compares the
+      -- breakaways of one grip)
+      local grip = pipeline.grips(ctx, cand.kind)[1]
+      record(m.name, cand, "as planned", pipeline.hold(ctx, object, cand, { tests = "full", grip = grip }))
       -- the wrist moved 5 mm and turned 5 deg, closed again from the shape's posture
       local moved = { X_OH = perturbed(cand.X_OH, 5, 5), q = cand.closed.q_start, kind = cand.kind, shape = cand.shape,
                       times = {}, reasons = {} }
       pipeline.close(ctx, object, moved)
       if moved.closed.touching_links > 0 then record(m.name, cand, "wrist +-5 mm / 5 deg",
-        pipeline.hold(ctx, object, moved, { tests = "full" })) end
+        pipeline.hold(ctx, object, moved, { tests = "full", grip = grip })) end
       object.friction = (#grasps % 2 == 0) and 0.3 or 1.0
-      record(m.name, cand, ("friction %.1f"):format(object.friction), pipeline.hold(ctx, object, cand, { tests = "full" }))
+      record(m.name, cand, ("friction %.1f"):format(object.friction), pipeline.hold(ctx, object, cand,
+        { tests = "full", grip = grip }))
       object.friction = base_friction
       local g2 = (#grasps % 2 == 0) and 0.5 or 2.0
       record(m.name, cand, ("grip x %.1f"):format(g2), pipeline.hold(ctx, object, cand, { tests = "full", grip = g2 * grip }))

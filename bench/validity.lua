@@ -174,6 +174,6 @@ print(("target valid and human >= 90%%: %.0f%% %s"):format(pct(both_n), pct(both
 print(("target penetration <= 1 mm on every valid grasp: worst %.2f mm %s"):format(worst_pen,
   worst_pen <= 1.0 and "MET" or "NOT MET"))
 local contact_pct = closed_n > 0 and 100 * contact_n / closed_n or 0
-print(("target contact: penetration <= 1 mm and every named part touching on >= 95%% of the %d closed candidates: "
-  .. "%.0f%% %s"):format(closed_n, contact_pct, contact_pct >= 95 and "MET" or "NOT MET"))
+print(("target contact: penetration <= 1 mm and every named part touching on >= 95%% of the closed candidates: "
+  .. "%d of %d, %.0f%% %s"):format(contact_n, closed_n, contact_pct, contact_pct >= 95 and "MET" or "NOT MET"))
 print(("target graspsim plan <= 2 s wall (median): %.2f s %s"):format(med, med <= 2.0 and "MET" or "NOT MET"))
