@@ -304,24 +304,21 @@ int l_align(lua_State* L) {
     const LuaDatabase& d = db_check(L, 1);
     const LuaObject& o = obj_check(L, 2);
     const int g = grasp_index(L, d, 3);
-    check_options(L, 4, {"epsilon_d", "distance_threshold", "finger_distance_threshold", "normal_tolerance_deg", "refine", "reject_penetration",
-                         "max_penetration", "max_triangles", "max_alignments", "max_per_anchor",
-                         "use_distance_grid", "open_pressing_fingers", "max_opening_deg", "preshape_deg"});
     AlignmentOptions ao;
-    ao.epsilon_d = opt_number(L, 4, "epsilon_d", ao.epsilon_d);
-    ao.distance_threshold = opt_number(L, 4, "distance_threshold", ao.distance_threshold);
-    ao.finger_distance_threshold = opt_number(L, 4, "finger_distance_threshold", ao.finger_distance_threshold);
-    ao.normal_tolerance_deg = opt_number(L, 4, "normal_tolerance_deg", ao.normal_tolerance_deg);
-    ao.refine = opt_boolean(L, 4, "refine", ao.refine);
-    ao.reject_penetration = opt_boolean(L, 4, "reject_penetration", ao.reject_penetration);
-    ao.max_penetration = opt_number(L, 4, "max_penetration", ao.max_penetration);
-    ao.max_triangles = static_cast<int>(opt_integer(L, 4, "max_triangles", ao.max_triangles));
-    ao.max_alignments = static_cast<int>(opt_integer(L, 4, "max_alignments", ao.max_alignments));
-    ao.max_per_anchor = static_cast<int>(opt_integer(L, 4, "max_per_anchor", ao.max_per_anchor));
-    ao.use_distance_grid = opt_boolean(L, 4, "use_distance_grid", ao.use_distance_grid);
-    ao.open_pressing_fingers = opt_boolean(L, 4, "open_pressing_fingers", ao.open_pressing_fingers);
-    ao.max_opening_deg = opt_number(L, 4, "max_opening_deg", ao.max_opening_deg);
-    ao.preshape_deg = opt_number(L, 4, "preshape_deg", ao.preshape_deg);
+    read_options(L, 4, {{"epsilon_d", &ao.epsilon_d},
+                        {"distance_threshold", &ao.distance_threshold},
+                        {"finger_distance_threshold", &ao.finger_distance_threshold},
+                        {"normal_tolerance_deg", &ao.normal_tolerance_deg},
+                        {"refine", &ao.refine},
+                        {"reject_penetration", &ao.reject_penetration},
+                        {"max_penetration", &ao.max_penetration},
+                        {"max_triangles", &ao.max_triangles},
+                        {"max_alignments", &ao.max_alignments},
+                        {"max_per_anchor", &ao.max_per_anchor},
+                        {"use_distance_grid", &ao.use_distance_grid},
+                        {"open_pressing_fingers", &ao.open_pressing_fingers},
+                        {"max_opening_deg", &ao.max_opening_deg},
+                        {"preshape_deg", &ao.preshape_deg}});
     const AlignmentResult r = align_grasp(d.db.grasps[static_cast<size_t>(g)], d.hand, o.samples, *o.distance, ao);
     lua_createtable(L, 0, 5);
     lua_createtable(L, static_cast<int>(r.alignments.size()), 0);

@@ -138,10 +138,8 @@ int m_mesh_bounds(lua_State* L) {
 int m_mesh_simplify(lua_State* L) {
   return guarded(L, [&] {
     const std::shared_ptr<const TriangleMesh> mesh = check_shared<const TriangleMesh>(L, 1, kMeshClass);
-    check_options(L, 2, {"max_triangles", "max_error"});
     SimplifyOptions o;
-    o.max_triangles = static_cast<int>(opt_integer(L, 2, "max_triangles", o.max_triangles));
-    o.max_error = opt_number(L, 2, "max_error", o.max_error);
+    read_options(L, 2, {{"max_triangles", &o.max_triangles}, {"max_error", &o.max_error}});
     SimplifyResult r = simplify_mesh(*mesh, o);
     const auto triangles = static_cast<lua_Integer>(r.mesh.triangles.size());
     if (r.simplified) {

@@ -157,71 +157,64 @@ std::array<bool, kNumFingers> phys_fingers(lua_State* L, int arg) {
   return mask;
 }
 
-#define PHYS_CLOSE_KEYS "pose", "object_pose", "posture", "fingers", "max_step_deg", "touch_tolerance"
-#define PHYS_HOLD_KEYS                                                                                        \
-  "density", "mass", "friction", "hand_friction", "squeeze_force", "thumb_squeeze_force", "hold_force", "preload_deg", "balanced_squeeze", "max_start_overlap", "finger_stiffness", "finger_stiffening", "finger_damping_time", "contact_slop", "settle_time", "gravity_time", \
-      "ramp_time", "ramp_time_step", "max_force", "max_torque", "max_translation", "max_rotation_deg", "gravity_tests",            \
-      "force_ramps", "torque_ramps", "weakest_direction", "diagonal_ramps", "decompose", "time_step", "solver_iterations",      \
-      "contact_stiffness", "contact_damping", "torsional_friction", "rolling_friction", "hand_density",          \
-      "stop_at_rest", "solver_residual", "torque_ramp_time", "warm_start_factor", "friction_warm_start",       \
-      "one_sided_motors", "hand_chains", "compact_solver", "threads"
-
-CloseOptions phys_close_options(lua_State* L, int arg) {
-  CloseOptions o;
-  o.fingers = phys_fingers(L, arg);
-  o.max_step_deg = opt_number(L, arg, "max_step_deg", o.max_step_deg);
-  o.touch_tolerance = opt_number(L, arg, "touch_tolerance", o.touch_tolerance);
-  return o;
+// the options of close_hand (CloseOptions) other than "fingers" (phys_fingers), bound to o
+std::vector<OptionField> phys_close_fields(CloseOptions& o) {
+  return {
+      {"max_step_deg", &o.max_step_deg},
+      {"touch_tolerance", &o.touch_tolerance}};
 }
 
-HoldOptions phys_hold_options(lua_State* L, int arg) {
-  HoldOptions o;
-  o.density = opt_number(L, arg, "density", o.density);
-  o.mass = opt_number(L, arg, "mass", o.mass);
-  o.object_friction = opt_number(L, arg, "friction", o.object_friction);
-  o.hand_friction = opt_number(L, arg, "hand_friction", o.hand_friction);
-  o.squeeze_force = opt_number(L, arg, "squeeze_force", o.squeeze_force);
-  o.thumb_squeeze_force = opt_number(L, arg, "thumb_squeeze_force", o.thumb_squeeze_force);
-  o.hold_force = opt_number(L, arg, "hold_force", o.hold_force);
-  o.preload_deg = opt_number(L, arg, "preload_deg", o.preload_deg);
-  o.balanced_squeeze = opt_boolean(L, arg, "balanced_squeeze", o.balanced_squeeze);
-  o.max_start_overlap = opt_number(L, arg, "max_start_overlap", o.max_start_overlap);
-  o.finger_stiffness = opt_number(L, arg, "finger_stiffness", o.finger_stiffness);
-  o.finger_stiffening = opt_number(L, arg, "finger_stiffening", o.finger_stiffening);
-  o.finger_damping_time = opt_number(L, arg, "finger_damping_time", o.finger_damping_time);
-  o.contact_slop = opt_number(L, arg, "contact_slop", o.contact_slop);
-  o.settle_time = opt_number(L, arg, "settle_time", o.settle_time);
-  o.gravity_time = opt_number(L, arg, "gravity_time", o.gravity_time);
-  o.ramp_time = opt_number(L, arg, "ramp_time", o.ramp_time);
-  o.ramp_time_step = opt_number(L, arg, "ramp_time_step", o.ramp_time_step);
-  o.max_force = opt_number(L, arg, "max_force", o.max_force);
-  o.max_torque = opt_number(L, arg, "max_torque", o.max_torque);
-  o.max_translation = opt_number(L, arg, "max_translation", o.max_translation);
-  o.max_rotation_deg = opt_number(L, arg, "max_rotation_deg", o.max_rotation_deg);
-  o.gravity_tests = opt_boolean(L, arg, "gravity_tests", o.gravity_tests);
-  o.force_ramps = opt_boolean(L, arg, "force_ramps", o.force_ramps);
-  o.torque_ramps = opt_boolean(L, arg, "torque_ramps", o.torque_ramps);
-  o.weakest_direction = opt_boolean(L, arg, "weakest_direction", o.weakest_direction);
-  o.diagonal_ramps = opt_boolean(L, arg, "diagonal_ramps", o.diagonal_ramps);
-  o.decompose = opt_boolean(L, arg, "decompose", o.decompose);
-  o.world.time_step = opt_number(L, arg, "time_step", o.world.time_step);
-  o.world.solver_iterations = static_cast<int>(opt_integer(L, arg, "solver_iterations", o.world.solver_iterations));
-  o.contact_stiffness = opt_number(L, arg, "contact_stiffness", o.contact_stiffness);
-  o.contact_damping = opt_number(L, arg, "contact_damping", o.contact_damping);
-  o.torsional_friction = opt_number(L, arg, "torsional_friction", o.torsional_friction);
-  o.rolling_friction = opt_number(L, arg, "rolling_friction", o.rolling_friction);
-  o.hand_density = opt_number(L, arg, "hand_density", o.hand_density);
-  o.stop_at_rest = opt_boolean(L, arg, "stop_at_rest", o.stop_at_rest);
-  o.solver_residual = opt_number(L, arg, "solver_residual", o.solver_residual);
-  o.torque_ramp_time = opt_number(L, arg, "torque_ramp_time", o.torque_ramp_time);
-  o.warm_start_factor = opt_number(L, arg, "warm_start_factor", o.warm_start_factor);
-  o.friction_warm_start = opt_number(L, arg, "friction_warm_start", o.friction_warm_start);
-  o.one_sided_motors = opt_boolean(L, arg, "one_sided_motors", o.one_sided_motors);
-  o.hand_chains = opt_boolean(L, arg, "hand_chains", o.hand_chains);
-  o.compact_solver = opt_boolean(L, arg, "compact_solver", o.compact_solver);
-  o.threads = static_cast<int>(opt_integer(L, arg, "threads", o.threads));
-  return o;
+// the options of hold_test (HoldOptions), bound to o
+std::vector<OptionField> phys_hold_fields(HoldOptions& o) {
+  return {
+      {"density", &o.density},
+      {"mass", &o.mass},
+      {"friction", &o.object_friction},
+      {"hand_friction", &o.hand_friction},
+      {"squeeze_force", &o.squeeze_force},
+      {"thumb_squeeze_force", &o.thumb_squeeze_force},
+      {"hold_force", &o.hold_force},
+      {"preload_deg", &o.preload_deg},
+      {"balanced_squeeze", &o.balanced_squeeze},
+      {"max_start_overlap", &o.max_start_overlap},
+      {"finger_stiffness", &o.finger_stiffness},
+      {"finger_stiffening", &o.finger_stiffening},
+      {"finger_damping_time", &o.finger_damping_time},
+      {"contact_slop", &o.contact_slop},
+      {"settle_time", &o.settle_time},
+      {"gravity_time", &o.gravity_time},
+      {"ramp_time", &o.ramp_time},
+      {"ramp_time_step", &o.ramp_time_step},
+      {"max_force", &o.max_force},
+      {"max_torque", &o.max_torque},
+      {"max_translation", &o.max_translation},
+      {"max_rotation_deg", &o.max_rotation_deg},
+      {"gravity_tests", &o.gravity_tests},
+      {"force_ramps", &o.force_ramps},
+      {"torque_ramps", &o.torque_ramps},
+      {"weakest_direction", &o.weakest_direction},
+      {"diagonal_ramps", &o.diagonal_ramps},
+      {"decompose", &o.decompose},
+      {"time_step", &o.world.time_step},
+      {"solver_iterations", &o.world.solver_iterations},
+      {"contact_stiffness", &o.contact_stiffness},
+      {"contact_damping", &o.contact_damping},
+      {"torsional_friction", &o.torsional_friction},
+      {"rolling_friction", &o.rolling_friction},
+      {"hand_density", &o.hand_density},
+      {"stop_at_rest", &o.stop_at_rest},
+      {"solver_residual", &o.solver_residual},
+      {"torque_ramp_time", &o.torque_ramp_time},
+      {"warm_start_factor", &o.warm_start_factor},
+      {"friction_warm_start", &o.friction_warm_start},
+      {"one_sided_motors", &o.one_sided_motors},
+      {"hand_chains", &o.hand_chains},
+      {"compact_solver", &o.compact_solver},
+      {"threads", &o.threads}};
 }
+
+// the keys of the close options read elsewhere
+#define PHYS_CLOSE_OTHER_KEYS "pose", "object_pose", "posture", "fingers"
 
 Eigen::VectorXd phys_posture(lua_State* L, int arg, const HandModel& m, const Eigen::VectorXd& def) {
   if (!has_option(L, arg, "posture")) return def;
@@ -261,8 +254,9 @@ int l_close(lua_State* L) {
   return guarded(L, [&] {
     const HandModel& m = check_hand(L, 1);
     const auto mesh = check_mesh_shared(L, 2);
-    check_options(L, 3, {PHYS_CLOSE_KEYS});
-    const CloseOptions co = phys_close_options(L, 3);
+    CloseOptions co;
+    read_options(L, 3, phys_close_fields(co), {PHYS_CLOSE_OTHER_KEYS});
+    co.fingers = phys_fingers(L, 3);
     World world;
     const int hand = world.add_hand(m, opt_transform(L, 3, "pose", Eigen::Isometry3d::Identity()));
     ObjectOptions oo;
@@ -281,8 +275,8 @@ int l_hold(lua_State* L) {
     const HandModel& m = check_hand(L, 1);
     const auto mesh = check_mesh_shared(L, 2);
     const Eigen::VectorXd q = check_vector(L, 3, m.num_joints());
-    check_options(L, 4, {"pose", "object_pose", PHYS_HOLD_KEYS});
-    const HoldOptions ho = phys_hold_options(L, 4);
+    HoldOptions ho;
+    read_options(L, 4, phys_hold_fields(ho), {"pose", "object_pose"});
     const HoldResult r = hold_test(m, opt_transform(L, 4, "pose", Eigen::Isometry3d::Identity()), q, *mesh,
                                    opt_transform(L, 4, "object_pose", Eigen::Isometry3d::Identity()), {}, ho);
     push_json(L, phys_hold(r));
@@ -305,9 +299,12 @@ int l_check(lua_State* L) {
   return guarded(L, [&] {
     const HandModel& m = check_hand(L, 1);
     const auto mesh = check_mesh_shared(L, 2);
-    check_options(L, 3, {PHYS_CLOSE_KEYS, PHYS_HOLD_KEYS});
-    const CloseOptions co = phys_close_options(L, 3);
-    const HoldOptions ho = phys_hold_options(L, 3);
+    CloseOptions co;
+    HoldOptions ho;
+    std::vector<OptionField> fields = phys_close_fields(co);
+    for (const OptionField& f : phys_hold_fields(ho)) fields.push_back(f);
+    read_options(L, 3, fields, {PHYS_CLOSE_OTHER_KEYS});
+    co.fingers = phys_fingers(L, 3);
     const GraspCheck g = check_grasp(m, opt_transform(L, 3, "pose", Eigen::Isometry3d::Identity()),
                                      phys_posture(L, 3, m, open_hand_posture(m)), *mesh,
                                      opt_transform(L, 3, "object_pose", Eigen::Isometry3d::Identity()), co, ho);

@@ -408,6 +408,22 @@ bool opt_boolean(lua_State* L, int arg, bool def) {
 }
 
 void check_options(lua_State* L, int arg, std::initializer_list<std::string_view> known) {
+  check_options(L, arg, std::vector<std::string_view>(known));
+}
+
+void read_options(lua_State* L, int arg, const std::vector<OptionField>& fields,
+                  std::initializer_list<std::string_view> also) {
+  std::vector<std::string_view> known(also);
+  for (const OptionField& f : fields) known.emplace_back(f.key);
+  check_options(L, arg, known);
+  for (const OptionField& f : fields) {
+    if (f.number) *f.number = opt_number(L, arg, f.key, *f.number);
+    if (f.integer) *f.integer = static_cast<int>(opt_integer(L, arg, f.key, *f.integer));
+    if (f.boolean) *f.boolean = opt_boolean(L, arg, f.key, *f.boolean);
+  }
+}
+
+void check_options(lua_State* L, int arg, const std::vector<std::string_view>& known) {
   int t = lua_type(L, arg);
   if (t == LUA_TNONE || t == LUA_TNIL) return;
   if (t != LUA_TTABLE) throw_type_error(L, arg, "options table");

@@ -154,6 +154,11 @@ assert(fo.simplified and fo.info.num_triangles <= 50000 and fo.simplified.triang
 assert(table.concat(fo.warnings, " "):find("simplified copy", 1, true), "no warning of the simplification")
 local kept = assert(pipeline.object(ctx, fine, { simplify = false }))
 assert(not kept.simplified and kept.info.num_triangles > 300000, "simplify = false simplified")
+-- the bound option fields (lua_util read_options): a wrong type and an unknown key are named
+raises(function() graspsim.physics.hold(ctx.hand, handle.mesh, wrap.q, { threads = "x" }) end, "option 'threads'")
+raises(function() graspsim.physics.hold(ctx.hand, handle.mesh, wrap.q, { no_such = 1 }) end, "unknown option 'no_such'")
+raises(function() graspsim.physics.close(ctx.hand, handle.mesh, { max_step_deg = true }) end, "option 'max_step_deg'")
+raises(function() handle.mesh:simplify{ max_triangles = 2.5 } end, "max_triangles")
 print("pipeline api ok")
 LUA
 "$exe" run "$out/api.lua" || { echo "FAIL: pipeline api" >&2; exit 1; }

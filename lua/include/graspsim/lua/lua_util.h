@@ -172,6 +172,25 @@ bool opt_boolean(lua_State* L, int arg, bool def);
 // raises an error for any string key of the options table not in `known` (typos), and for keys
 // that are not strings. call it first so a misspelt option is not silently ignored.
 void check_options(lua_State* L, int arg, std::initializer_list<std::string_view> known);
+// the same with the keys in a vector
+void check_options(lua_State* L, int arg, const std::vector<std::string_view>& known);
+
+// one option of an options table bound to the field its value goes to (a number, an integer or
+// a boolean; a missing option leaves the field as it is, its default). read_options checks the
+// table's keys against the fields' and `also` (options read elsewhere), then reads every field:
+// each key is written once, beside its field
+struct OptionField {
+  OptionField(const char* k, double* v) : key(k), number(v) {}
+  OptionField(const char* k, int* v) : key(k), integer(v) {}
+  OptionField(const char* k, bool* v) : key(k), boolean(v) {}
+  const char* key;
+  double* number = nullptr;
+  int* integer = nullptr;
+  bool* boolean = nullptr;
+};
+void read_options(lua_State* L, int arg, const std::vector<OptionField>& fields,
+                  std::initializer_list<std::string_view> also = {});
+
 // true when the option is present (not nil)
 bool has_option(lua_State* L, int arg, const char* name);
 double opt_number(lua_State* L, int arg, const char* name, double def);
