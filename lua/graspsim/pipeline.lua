@@ -291,9 +291,14 @@ function M.match(ctx, object, opts)
   return { ranking = out, samples = #object.sampled:samples(), seconds = clock() - t0 }
 end
 
+-- the alignment's own defaults (AlignmentOptions, planner/alignment.h)
+local ALIGN = graspsim.grasp.align_defaults()
+
 M.align_defaults = {
-  epsilon_d = 0.006, distance_threshold = 0.008, max_alignments = 150,
-  finger_distance_threshold = 0,  -- m, the fingers' samples (graspsim.grasp.align); 0: the same
+  epsilon_d = ALIGN.epsilon_d, distance_threshold = ALIGN.distance_threshold,
+  finger_distance_threshold = ALIGN.finger_distance_threshold,  -- m, the fingers' samples; 0: the same
+  -- at most this many poses per shape (the plan groups them into 9; AlignmentOptions keeps 500)
+  max_alignments = 150,
   -- the preshapes tried in this order (deg of the fingers' closing parameter, > 0 closes;
   -- graspsim.grasp.align's preshape_deg) until one gives min_alignments: each database shape
   -- is one posture made for one size, and fits a cylinder of about that diameter only
@@ -1170,7 +1175,7 @@ M.plan_defaults = {
   hold = "gravity",       -- hold test: "full", "gravity" or "none"
   hold_top = 4,           -- hold-test at most this many valid candidates, best first, until one holds
   progress = false,       -- a function(message) called as stages start (e.g. to stderr)
-  epsilon_d = 0.006, distance_threshold = 0.008,
+  epsilon_d = M.align_defaults.epsilon_d, distance_threshold = M.align_defaults.distance_threshold,
   relax_threshold = 1.25, -- the second pass's factor on distance_threshold (false: no second pass)
   relax_finger_threshold = 2, -- and on it for the fingers' samples (the closing puts them on)
   objective = "discomfort", reject_uncomfortable = false,

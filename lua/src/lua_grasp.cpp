@@ -293,6 +293,33 @@ int l_match(lua_State* L) {
   });
 }
 
+// the options of align_grasp (AlignmentOptions), bound to o
+std::vector<OptionField> align_fields(AlignmentOptions& o) {
+  return {{"epsilon_d", &o.epsilon_d},
+          {"distance_threshold", &o.distance_threshold},
+          {"finger_distance_threshold", &o.finger_distance_threshold},
+          {"normal_tolerance_deg", &o.normal_tolerance_deg},
+          {"refine", &o.refine},
+          {"reject_penetration", &o.reject_penetration},
+          {"max_penetration", &o.max_penetration},
+          {"max_triangles", &o.max_triangles},
+          {"max_alignments", &o.max_alignments},
+          {"max_per_anchor", &o.max_per_anchor},
+          {"use_distance_grid", &o.use_distance_grid},
+          {"open_pressing_fingers", &o.open_pressing_fingers},
+          {"max_opening_deg", &o.max_opening_deg},
+          {"preshape_deg", &o.preshape_deg}};
+}
+
+// graspsim.grasp.align_defaults() -> the alignment's options with their defaults
+int l_align_defaults(lua_State* L) {
+  return guarded(L, [&] {
+    AlignmentOptions o;
+    push_options(L, align_fields(o));
+    return 1;
+  });
+}
+
 // graspsim.grasp.align(db, obj, grasp_name [, {epsilon_d, distance_threshold,
 //   finger_distance_threshold, normal_tolerance_deg, refine, reject_penetration, max_penetration, max_triangles,
 //   max_alignments, max_per_anchor, use_distance_grid, open_pressing_fingers, max_opening_deg,
@@ -305,20 +332,7 @@ int l_align(lua_State* L) {
     const LuaObject& o = obj_check(L, 2);
     const int g = grasp_index(L, d, 3);
     AlignmentOptions ao;
-    read_options(L, 4, {{"epsilon_d", &ao.epsilon_d},
-                        {"distance_threshold", &ao.distance_threshold},
-                        {"finger_distance_threshold", &ao.finger_distance_threshold},
-                        {"normal_tolerance_deg", &ao.normal_tolerance_deg},
-                        {"refine", &ao.refine},
-                        {"reject_penetration", &ao.reject_penetration},
-                        {"max_penetration", &ao.max_penetration},
-                        {"max_triangles", &ao.max_triangles},
-                        {"max_alignments", &ao.max_alignments},
-                        {"max_per_anchor", &ao.max_per_anchor},
-                        {"use_distance_grid", &ao.use_distance_grid},
-                        {"open_pressing_fingers", &ao.open_pressing_fingers},
-                        {"max_opening_deg", &ao.max_opening_deg},
-                        {"preshape_deg", &ao.preshape_deg}});
+    read_options(L, 4, align_fields(ao));
     const AlignmentResult r = align_grasp(d.db.grasps[static_cast<size_t>(g)], d.hand, o.samples, *o.distance, ao);
     lua_createtable(L, 0, 5);
     lua_createtable(L, static_cast<int>(r.alignments.size()), 0);
@@ -488,7 +502,8 @@ int m_obj_tostring(lua_State* L) {
 }
 
 const luaL_Reg kGraspFuncs[] = {{"load_database", l_load_database}, {"object", l_object}, {"match", l_match},
-                                {"align", l_align},                 {"cluster", l_cluster}, {nullptr, nullptr}};
+                                {"align", l_align},                 {"align_defaults", l_align_defaults},
+                                {"cluster", l_cluster}, {nullptr, nullptr}};
 const luaL_Reg kDatabaseMethods[] = {{"names", m_db_names}, {"grasp", m_db_grasp}, {"path", m_db_path},
                                      {"add", m_db_add},     {"__len", m_db_len},   {"__tostring", m_db_tostring},
                                      {nullptr, nullptr}};

@@ -423,6 +423,16 @@ void read_options(lua_State* L, int arg, const std::vector<OptionField>& fields,
   }
 }
 
+void push_options(lua_State* L, const std::vector<OptionField>& fields) {
+  lua_createtable(L, 0, static_cast<int>(fields.size()));
+  for (const OptionField& f : fields) {
+    if (f.number) lua_pushnumber(L, *f.number);
+    if (f.integer) lua_pushinteger(L, *f.integer);
+    if (f.boolean) lua_pushboolean(L, *f.boolean);
+    lua_setfield(L, -2, f.key);
+  }
+}
+
 void check_options(lua_State* L, int arg, const std::vector<std::string_view>& known) {
   int t = lua_type(L, arg);
   if (t == LUA_TNONE || t == LUA_TNIL) return;

@@ -190,6 +190,8 @@ struct OptionField {
 };
 void read_options(lua_State* L, int arg, const std::vector<OptionField>& fields,
                   std::initializer_list<std::string_view> also = {});
+// pushes a table of the fields' current values (a definition's defaults for Lua to read)
+void push_options(lua_State* L, const std::vector<OptionField>& fields);
 
 // true when the option is present (not nil)
 bool has_option(lua_State* L, int arg, const char* name);
