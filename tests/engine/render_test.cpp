@@ -386,8 +386,14 @@ TEST(RenderTest, RepeatedRendersAreIdenticalAndDoNotLeak) {
     ASSERT_EQ(again.rgba, first.rgba) << "render " << i;
   }
   const long growth = resident_kib() - before;
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed memory in quarantine (the resident size grows by design) and
+  // finds a leak itself (LeakSanitizer, at exit)
+  (void)growth;
+#else
   // one leaked 640x480 buffer per call would be 120 MB
   EXPECT_LT(growth, 16 * 1024) << "resident memory grew by " << growth << " KiB";
+#endif
 }
 
 TEST(RenderTest, RendersFromOtherThreads) {
