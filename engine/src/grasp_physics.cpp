@@ -1153,15 +1153,25 @@ HoldResult hold_test(const HandModel& model, const Eigen::Isometry3d& X_WH, cons
     auto finger_gap = [&](const Eigen::VectorXd& q, int f) {
       KinematicState st;
       forward_kinematics(model.tree, q, &st);
+      HandClearanceOptions one = hco;
+      one.finger = f;
       double g = std::numeric_limits<double>::infinity();
-      for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH, hco))
-        if (c.finger == f) g = std::min(g, c.gap);
+      for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH, one)) g = std::min(g, c.gap);
       return g;
     };
+    // every finger's smallest gap at the closed posture, in one pass
+    std::array<double, kNumFingers> gap0;
+    gap0.fill(std::numeric_limits<double>::infinity());
+    {
+      KinematicState st;
+      forward_kinematics(model.tree, q_closed, &st);
+      for (const ColliderClearance& c : hand_clearances(model, st, *dist, X_OH, hco))
+        if (c.finger >= 0) gap0[static_cast<size_t>(c.finger)] = std::min(gap0[static_cast<size_t>(c.finger)], c.gap);
+    }
     const double clear = kWorldHullMargin - options.max_start_overlap;
     double deepest = 0.0;
     for (int f = 0; f < kNumFingers; ++f) {
-      const double g0 = finger_gap(q_closed, f);
+      const double g0 = gap0[static_cast<size_t>(f)];
       if (!(g0 < clear)) continue;
       deepest = std::max(deepest, kWorldHullMargin - g0);
       for (int it = 0; it < 240 && finger_gap(q_closed, f) < kWorldHullMargin; ++it) {

@@ -178,6 +178,7 @@ std::vector<ColliderClearance> hand_clearances(const HandModel& hand, const Kine
   std::vector<ColliderClearance> out;
   for (const HandCapsule& c : hand.capsules) {
     if (!options.capsules) break;
+    if (options.finger != -2 && finger_of(c.link) != options.finger) continue;
     ColliderClearance cc;
     cc.name = c.name;
     cc.capsule = true;

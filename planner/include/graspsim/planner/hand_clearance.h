@@ -39,6 +39,7 @@ struct HandClearanceOptions {
   double convex_step = 0.0015;   // m, surface grid of the prisms (> 0)
   bool capsules = true;          // measure the capsules
   bool convexes = true;          // measure the palm prisms
+  int finger = -2;               // only the capsules of this finger (Finger as int); -2: all
 };
 
 struct ColliderClearance {
