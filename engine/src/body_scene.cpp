@@ -1,3 +1,4 @@
+// body_scene.h: the upper body drawn as capsules along its segments from forward kinematics
 #include <graspsim/engine/body_scene.h>
 #include <graspsim/planner/error.h>
 

@@ -1,3 +1,5 @@
+// contacts.h: a hand's contacts with an object from Bullet's manifolds and the sphere sensors,
+// merged per link, with finite unit normals (the exact mesh normal where Bullet left none)
 #include <graspsim/engine/contacts.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_distance.h>

@@ -1,3 +1,6 @@
+// grasp_physics.h: the kinematic closing, the placing of the open hand, the object's convex
+// pieces, and the hold test (settling, the squeeze, gravity runs, breakaway ramps and their
+// analytic prediction)
 #include <graspsim/engine/grasp_physics.h>
 
 #include <graspsim/planner/contact_forces.h>

@@ -1,3 +1,5 @@
+// hand_scene.h: a posed hand's capsules, prisms and sensors drawn into a Scene from the model
+// and forward kinematics
 #include <graspsim/engine/hand_scene.h>
 #include <graspsim/planner/error.h>
 

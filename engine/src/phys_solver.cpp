@@ -1,3 +1,5 @@
+// phys_solver.h: the hold test's multibody constraint solver (fixed solver bodies, warm-started
+// friction rows, compact rows)
 #include "phys_solver.h"
 
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>

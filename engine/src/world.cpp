@@ -1,3 +1,5 @@
+// world.h: the Bullet world of hands (btMultiBody), upper bodies and rigid objects: building,
+// driving the joint motors, stepping, poses and rendering
 #include <graspsim/engine/world.h>
 #include <graspsim/engine/body_scene.h>
 #include <graspsim/planner/error.h>

@@ -1,3 +1,5 @@
+// finger_posture.h: fingertip posture prediction with Ipopt (the problem, its analytic
+// derivatives, the workspaces and the driver)
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_posture.h>
 #include <graspsim/planner/mesh_distance.h>

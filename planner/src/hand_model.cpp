@@ -1,3 +1,4 @@
+// hand_model.h: the hand model loaded from models/hand.json for a side and an anthropometry
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/hand_model.h>
 #include <graspsim/planner/units.h>

@@ -1,3 +1,4 @@
+// kinematics.h: Denavit-Hartenberg forward kinematics on a tree and analytic point Jacobians
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/kinematics.h>
 #include <graspsim/planner/format.h>

@@ -1,3 +1,4 @@
+// mass_properties.h: mass, centre of mass and inertia of a closed mesh by signed tetrahedra
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mass_properties.h>
 #include <graspsim/planner/mesh_properties.h>

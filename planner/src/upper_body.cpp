@@ -1,3 +1,5 @@
+// upper_body.h: the upper-body model loaded from models/upper_body.json and its posture
+// prediction with Ipopt
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_posture.h>
 #include <graspsim/planner/upper_body.h>

@@ -1,3 +1,4 @@
+// tests of engine/include/graspsim/engine/contacts.h
 #include <graspsim/engine/contacts.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_io.h>

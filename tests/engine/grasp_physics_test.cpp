@@ -1,3 +1,4 @@
+// tests of engine/include/graspsim/engine/grasp_physics.h
 #include <graspsim/engine/grasp_physics.h>
 #include <graspsim/planner/finger_chains.h>
 #include <graspsim/planner/hand_clearance.h>

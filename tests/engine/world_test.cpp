@@ -1,3 +1,4 @@
+// tests of engine/include/graspsim/engine/world.h
 #include <graspsim/engine/world.h>
 #include <graspsim/engine/world_render.h>
 #include <graspsim/planner/error.h>

@@ -1,3 +1,4 @@
+// tests of lua/src/lua_quality.cpp (the Lua bindings)
 #include "lua_test_util.h"
 
 namespace gs::lua {

@@ -1,3 +1,4 @@
+// tests of lua/src/lua_world.cpp (the Lua bindings)
 #include "lua_test_util.h"
 
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/alignment.h
 #include <graspsim/planner/alignment.h>
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/grasp_database.h>

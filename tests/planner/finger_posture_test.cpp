@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/finger_posture.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/finger_posture.h>
 #include <graspsim/planner/mesh_distance.h>

@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/hand_model.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/hand_model.h>
 #include <graspsim/planner/units.h>

@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/ipopt_problem.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/ipopt_problem.h>
 

@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/kinematics.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/kinematics.h>
 

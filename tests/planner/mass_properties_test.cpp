@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/mass_properties.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mass_properties.h>
 #include <graspsim/planner/mesh_io.h>

@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/mesh_distance.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_distance.h>
 #include <graspsim/planner/mesh_io.h>

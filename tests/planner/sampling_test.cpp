@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/sampling.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_io.h>
 #include <graspsim/planner/mesh_primitives.h>

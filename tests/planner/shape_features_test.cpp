@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/shape_features.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/mesh_primitives.h>
 #include <graspsim/planner/shape_features.h>

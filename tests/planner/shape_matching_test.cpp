@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/shape_matching.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/grasp_database.h>
 #include <graspsim/planner/mesh_primitives.h>

@@ -1,3 +1,4 @@
+// tests of planner/include/graspsim/planner/upper_body.h
 #include <graspsim/planner/error.h>
 #include <graspsim/planner/upper_body.h>
 
