@@ -879,15 +879,11 @@ M.centre_defaults = { rounds = 3, max_move = 0.01 }
 
 function M.centre(ctx, object, cand, q_open, opts)
   local o = options(opts, M.centre_defaults, "pipeline.centre")
+  -- the quality of c's closed contacts (M.quality on a probe: c itself is left as it is)
   local function eps(c)
-    local list = {}
-    for _, k in ipairs(c.closed.contacts) do
-      if la.norm(k.n) > 1e-9 then list[#list + 1] = { p = k.p, n = k.n } end
-    end
-    if #list == 0 then return -math.huge end
-    local r = graspsim.quality.grasp(list, { object = object.mesh, mu = object.friction,
-      torsional = object.torsional_friction, edges = M.quality_defaults.edges })
-    return r.status == "ok" and r.signed_distance or -math.huge
+    local probe = { closed = c.closed, reasons = {}, times = {} }
+    local q = M.quality(ctx, object, probe)
+    return q.status == "ok" and q.signed_distance or -math.huge
   end
   local kept = 0
   local best = eps(cand)
