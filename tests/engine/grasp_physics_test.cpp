@@ -570,6 +570,38 @@ TEST(GraspPhysics, NonClosingFingersOnlyOpenAndTheDipFollowsThePip) {
   }
 }
 
+// an exact contact's normal is the direction from the collider to the surface: a fingertip beside
+// a box's edge (its axis parallel to the edge, 0.3 mm off, level with one face) pushes across the
+// edge, along that face, where the mesh's normal there (the average of the two faces') is 45 deg
+// off (the balanced squeeze found no internal force on a jar lid's rim with it)
+TEST(GraspPhysics, AnExactContactAtAnEdgePushesFromTheCollider) {
+  const HandModel model = load_hand_model();
+  const Eigen::VectorXd q = open_hand_posture(model);
+  KinematicState st;
+  forward_kinematics(model.tree, q, &st);
+  const HandCapsule* cap = nullptr;
+  for (const HandCapsule& c : model.capsules)
+    if (c.name == "index_distal") cap = &c;
+  ASSERT_NE(cap, nullptr);
+  const Eigen::Vector3d a = point_position(st, cap->link, cap->p0_L), b = point_position(st, cap->link, cap->p1_L);
+  const Eigen::Vector3d axis = (b - a).normalized();
+  const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+  const Eigen::Vector3d edge = 0.5 * (a + b) + (cap->radius + 0.0003) * u;  // a point of the box's edge
+  // the box (200 x 50 x 50 mm) on the far side of the edge along u and v
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() << axis, u, v;
+  X_WO.translation() = edge + X_WO.linear() * Eigen::Vector3d(0.0, 0.025, 0.025);
+  const TriangleMesh box = make_box(Eigen::Vector3d(0.2, 0.05, 0.05), "box");
+  bool found = false;
+  for (const WorldContact& c : exact_contacts(model, Eigen::Isometry3d::Identity(), q, box, X_WO, 0.001)) {
+    if (c.link != cap->link) continue;
+    found = true;
+    EXPECT_NEAR(-c.penetration, 0.0003, 1e-5);
+    EXPECT_GT(c.n_W.dot(u), 0.999) << "normal " << c.n_W.transpose() << ", across the edge " << u.transpose();
+  }
+  EXPECT_TRUE(found) << "no contact of the index distal";
+}
+
 // the exact contacts lie on the surface with normals into the object, one per touching capsule;
 // a hold test given none presses exactly those (the same numbers as when they are given)
 TEST(GraspPhysics, HoldWithoutContactsPressesTheExactContacts) {
